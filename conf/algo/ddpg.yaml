@@ -1,0 +1,2 @@
+# DDPG as in OpenAI baselines HER (Andrychowicz et al. 2017): 3x256 ReLU, Adam 1e-3, gamma 0.98, polyak 0.95.
+name: ddpg

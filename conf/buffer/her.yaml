@@ -1,0 +1,3 @@
+# Hindsight experience replay: a fraction 1 - 1/(1+k) of sampled transitions gets a goal from the strategy.
+name: her
+size: 1000000

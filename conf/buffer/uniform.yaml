@@ -1,0 +1,3 @@
+# Plain experience replay: transitions replayed with the goal they were collected with.
+name: uniform
+size: 1000000

@@ -1,0 +1,31 @@
+# herlab's default experiment: DDPG + HER (future, k = 4) on FetchReach, seed 0.
+# Each group below is one folder of conf/ and one module of herlab/.
+defaults:
+  - herlab_schema
+  - algo: ddpg
+  - buffer: her
+  - strategy: future
+  - noise: gaussian
+  - env: fetch_reach
+  - budget: default
+  - _self_
+
+k: 4
+seed: 0
+seeding: shared
+torch_threads: 1
+progress: true
+
+hydra:
+  job:
+    config:
+      override_dirname:
+        kv_sep: "="
+        item_sep: ","
+        # the seed is appended by herlab_run_name, so it is always in the folder name
+        exclude_keys: [seed]
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}/${herlab_run_name:${hydra.job.override_dirname},${seed}}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${herlab_run_name:${hydra.job.override_dirname},${seed}}

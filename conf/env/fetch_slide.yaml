@@ -1,0 +1,4 @@
+# gymnasium-robotics FetchSlide, sparse reward: -1 until the goal is within 0.05, then 0.
+name: fetch_slide
+id: FetchSlide-v4
+sparse: true

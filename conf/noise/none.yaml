@@ -1,0 +1,3 @@
+# No action noise; random_eps is still the probability of a uniform random action (epsilon for DQN).
+name: none
+random_eps: 0.3

@@ -1,0 +1,2 @@
+# any state the episode reached
+name: episode

@@ -1,0 +1,2 @@
+# the achieved goal of the episode's last state
+name: final

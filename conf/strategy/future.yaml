@@ -1,0 +1,2 @@
+# a state of the same episode after the transition (its own next state included)
+name: future

@@ -1,0 +1,2 @@
+# the next state of any transition in the buffer
+name: random

@@ -1,0 +1,314 @@
+"""The ``algo`` config group: DDPG, TD3 and DQN, built on stable-baselines3's classes and policies.
+
+herlab uses SB3's networks, optimizers and target networks as they are and overrides only ``train()``, for what SB3
+lacks and the HER paper's code does:
+
+- running mean/std normalization of observation and goal (clipped to +-5), after clipping raw values to +-200;
+- the TD target clipped to [-1/(1-gamma), 0] when rewards are -1/0;
+- the action L2 penalty in the actor loss;
+- importance-sampling weights on the TD loss and |TD error| sent back to the buffer (prioritized replay).
+
+Targets are updated once per cycle by :meth:`GoalAgent.update_targets`, after the cycle's gradient steps, as in
+OpenAI baselines. The learner sees one flat input per transition: ``[norm(obs), norm(goal)]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Dict, Optional
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3 import DDPG, DQN, TD3
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.utils import polyak_update
+
+from herlab.buffer import Episode, GoalBatch, ReplayBuffer
+from herlab.config import AlgoConfig, ConfigError
+from herlab.env import GoalTask
+from herlab.noise import Exploration
+
+
+class Normalizer:
+    """Running mean/std of a vector (SB3's ``RunningMeanStd``), applied as clip((x - mean) / max(std, eps))."""
+
+    def __init__(self, size: int, eps: float, clip: float, enabled: bool = True) -> None:
+        self.stats = RunningMeanStd(shape=(size,))
+        self.eps, self.clip, self.enabled = eps, clip, enabled
+
+    def update(self, x: np.ndarray) -> None:
+        if self.enabled:
+            self.stats.update(x.reshape(-1, self.stats.mean.shape[0]))
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        if not self.enabled:
+            return x.astype(np.float32)
+        std = np.maximum(np.sqrt(self.stats.var), self.eps)
+        return np.clip((x - self.stats.mean) / std, -self.clip, self.clip).astype(np.float32)
+
+
+class ObsGoalNormalizer:
+    """Clips raw observations and goals, normalizes each with its own statistics, and concatenates them."""
+
+    def __init__(self, obs_dim: int, goal_dim: int, cfg: AlgoConfig) -> None:
+        self.clip_obs = cfg.clip_obs
+        self.obs = Normalizer(obs_dim, cfg.norm_eps, cfg.norm_clip, cfg.normalize)
+        self.goal = Normalizer(goal_dim, cfg.norm_eps, cfg.norm_clip, cfg.normalize)
+
+    def update(self, episode: Episode) -> None:
+        """Fold a new episode in: its states, and as goals both the desired goals and the achieved ones (which
+        hindsight relabeling turns into goals)."""
+        self.obs.update(np.clip(episode.observation, -self.clip_obs, self.clip_obs))
+        goals = np.concatenate([episode.desired_goal, episode.achieved_goal[1:]])
+        self.goal.update(np.clip(goals, -self.clip_obs, self.clip_obs))
+
+    def __call__(self, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
+        c = self.clip_obs
+        return np.concatenate([self.obs(np.clip(observation, -c, c)), self.goal(np.clip(goal, -c, c))], axis=-1)
+
+    def state_dict(self) -> dict:
+        return {name: vars(n.stats).copy() for name, n in (("obs", self.obs), ("goal", self.goal))}
+
+
+@dataclass
+class TrainStats:
+    """Means over one call of ``train()``; ``actor_loss`` is None for DQN or when no actor step ran."""
+
+    critic_loss: float
+    actor_loss: Optional[float]
+    q_mean: float
+
+
+@dataclass
+class LearnerBatch:
+    """A :class:`GoalBatch` as tensors the networks take."""
+
+    observation: th.Tensor
+    next_observation: th.Tensor
+    action: th.Tensor
+    reward: th.Tensor  # (B, 1)
+    done: th.Tensor  # (B, 1)
+    weight: th.Tensor  # (B, 1)
+
+
+def to_tensors(batch: GoalBatch, normalize: ObsGoalNormalizer) -> LearnerBatch:
+    column = lambda x: th.from_numpy(np.ascontiguousarray(x, dtype=np.float32)).reshape(-1, 1)  # noqa: E731
+    return LearnerBatch(
+        observation=th.from_numpy(normalize(batch.observation, batch.goal)),
+        next_observation=th.from_numpy(normalize(batch.next_observation, batch.goal)),
+        action=th.from_numpy(batch.action),
+        reward=column(batch.reward),
+        done=column(batch.done),
+        weight=column(batch.weight),
+    )
+
+
+class GoalConditionedTrain:
+    """``train()`` shared by DDPG and TD3 (SB3's DDPG is a TD3 with one critic, no smoothing, no delay)."""
+
+    replay_buffer: ReplayBuffer
+    normalizer: ObsGoalNormalizer
+    action_l2: float
+    target_bounds: Optional[tuple]
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
+        self.policy.set_training_mode(True)
+        critic_losses, actor_losses, q_means = [], [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            batch = self.replay_buffer.sample(batch_size)
+            data = to_tensors(batch, self.normalizer)
+            with th.no_grad():
+                next_action = self.actor_target(data.next_observation)
+                if self.target_policy_noise > 0:  # TD3's target policy smoothing
+                    smoothing = th.randn_like(next_action) * self.target_policy_noise
+                    smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
+                    next_action = (next_action + smoothing).clamp(-1.0, 1.0)
+                next_q = th.cat(self.critic_target(data.next_observation, next_action), dim=1)
+                next_q = next_q.min(dim=1, keepdim=True).values  # one critic (DDPG) or clipped double Q (TD3)
+                # Seed 001 eq. (1): y = r + gamma * Q'(s', mu'(s')), cut at terminal transitions.
+                target_q = data.reward + (1.0 - data.done) * self.gamma * next_q
+                if self.target_bounds is not None:
+                    target_q = target_q.clamp(*self.target_bounds)
+            current_q = self.critic(data.observation, data.action)
+            td_errors = [q - target_q for q in current_q]
+            # IS-weighted squared TD error, summed over the critics (weights are ones without prioritization).
+            critic_loss = sum((data.weight * delta.pow(2)).mean() for delta in td_errors)
+            self.critic.optimizer.zero_grad()
+            critic_loss.backward()
+            self.critic.optimizer.step()
+            # Prioritized buffers get the mean |delta| over the critics.
+            abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
+            self.replay_buffer.update_priorities(batch, abs_td.detach().numpy())
+            critic_losses.append(critic_loss.item())
+            q_means.append(current_q[0].mean().item())
+
+            if self._n_updates % self.policy_delay == 0:
+                policy_action = self.actor(data.observation)
+                # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
+                actor_loss = -self.critic.q1_forward(data.observation, policy_action).mean()
+                actor_loss = actor_loss + self.action_l2 * policy_action.pow(2).mean()
+                self.actor.optimizer.zero_grad()
+                actor_loss.backward()
+                self.actor.optimizer.step()
+                actor_losses.append(actor_loss.item())
+        return TrainStats(
+            critic_loss=float(np.mean(critic_losses)) if critic_losses else float("nan"),
+            actor_loss=float(np.mean(actor_losses)) if actor_losses else None,
+            q_mean=float(np.mean(q_means)) if q_means else float("nan"),
+        )
+
+    def update_targets(self) -> None:
+        polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
+        polyak_update(self.actor.parameters(), self.actor_target.parameters(), self.tau)
+
+    def policy_action(self, x: th.Tensor) -> np.ndarray:
+        return self.actor(x).numpy()
+
+
+class HerlabDDPG(GoalConditionedTrain, DDPG):
+    """SB3's DDPG with herlab's goal-conditioned ``train()``."""
+
+
+class HerlabTD3(GoalConditionedTrain, TD3):
+    """SB3's TD3 with herlab's goal-conditioned ``train()``."""
+
+
+class HerlabDQN(DQN):
+    """SB3's DQN with herlab's goal-conditioned ``train()`` (used for bit flipping)."""
+
+    replay_buffer: ReplayBuffer
+    normalizer: ObsGoalNormalizer
+    target_bounds: Optional[tuple]
+
+    def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
+        self.policy.set_training_mode(True)
+        losses, q_means = [], []
+        for _ in range(gradient_steps):
+            self._n_updates += 1
+            batch = self.replay_buffer.sample(batch_size)
+            data = to_tensors(batch, self.normalizer)
+            with th.no_grad():
+                next_q = self.q_net_target(data.next_observation).max(dim=1, keepdim=True).values
+                target_q = data.reward + (1.0 - data.done) * self.gamma * next_q
+                if self.target_bounds is not None:
+                    target_q = target_q.clamp(*self.target_bounds)
+            current_q = self.q_net(data.observation).gather(1, data.action.long())
+            delta = current_q - target_q
+            loss = (data.weight * delta.pow(2)).mean()
+            self.policy.optimizer.zero_grad()
+            loss.backward()
+            th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+            self.policy.optimizer.step()
+            self.replay_buffer.update_priorities(batch, delta.detach().abs().squeeze(1).numpy())
+            losses.append(loss.item())
+            q_means.append(current_q.mean().item())
+        return TrainStats(
+            critic_loss=float(np.mean(losses)) if losses else float("nan"),
+            actor_loss=None,
+            q_mean=float(np.mean(q_means)) if q_means else float("nan"),
+        )
+
+    def update_targets(self) -> None:
+        polyak_update(self.q_net.parameters(), self.q_net_target.parameters(), self.tau)
+
+    def policy_action(self, x: th.Tensor) -> np.ndarray:
+        return self.q_net(x).argmax(dim=1).numpy()
+
+
+@dataclass
+class AlgoSpec:
+    """How to build one algorithm: its SB3-based class, whether it acts in discrete actions, its own kwargs."""
+
+    learner_class: type
+    discrete: bool
+    kwargs: Callable[[AlgoConfig], dict]
+
+
+ALGOS: Dict[str, AlgoSpec] = {
+    "ddpg": AlgoSpec(HerlabDDPG, discrete=False, kwargs=lambda cfg: {}),
+    "td3": AlgoSpec(
+        HerlabTD3,
+        discrete=False,
+        kwargs=lambda cfg: dict(
+            policy_delay=cfg.policy_delay,
+            target_policy_noise=cfg.target_policy_noise,
+            target_noise_clip=cfg.target_noise_clip,
+        ),
+    ),
+    "dqn": AlgoSpec(HerlabDQN, discrete=True, kwargs=lambda cfg: dict(max_grad_norm=cfg.max_grad_norm)),
+}
+
+
+def check_algo_config(cfg: AlgoConfig) -> None:
+    """DDPG has no TD3 knobs: refuse them instead of silently ignoring them."""
+    if cfg.name != "td3":
+        for key, neutral in (("policy_delay", 1), ("target_policy_noise", 0.0), ("target_noise_clip", 0.0)):
+            if getattr(cfg, key) != neutral:
+                raise ConfigError(f"algo.{key}={getattr(cfg, key)!r} is not allowed with algo={cfg.name}: only td3 uses it")
+
+
+class GoalAgent:
+    """A goal-conditioned learner: an SB3 algorithm, the normalizer in front of it, and its exploration.
+
+    :param model: a :class:`HerlabDDPG`, :class:`HerlabTD3` or :class:`HerlabDQN`, its ``replay_buffer`` set
+    :param normalizer: observation/goal normalizer shared by acting and training
+    :param exploration: behaviour-policy noise
+    :param task: the env's action space
+    """
+
+    def __init__(self, model: OffPolicyAlgorithm, normalizer: ObsGoalNormalizer, exploration: Exploration, task: GoalTask):
+        self.model = model
+        self.normalizer = normalizer
+        self.exploration = exploration
+        self.task = task
+
+    def act(self, observation: np.ndarray, goal: np.ndarray, explore: bool) -> np.ndarray:
+        """The env action for one state; with ``explore`` the behaviour policy's, else the greedy policy's."""
+        x = th.from_numpy(self.normalizer(observation[None], goal[None]))
+        with th.no_grad():
+            action = self.model.policy_action(x)[0]
+        if explore:
+            action = self.exploration(action)
+        return action
+
+    def train(self, n_batches: int, batch_size: int) -> TrainStats:
+        return self.model.train(gradient_steps=n_batches, batch_size=batch_size)
+
+    def update_targets(self) -> None:
+        self.model.update_targets()
+
+    @property
+    def n_updates(self) -> int:
+        return int(self.model._n_updates)
+
+
+def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, exploration: Exploration, seed: int) -> GoalAgent:
+    """Build the SB3 learner for ``task`` around ``buffer`` (herlab drives collection, so SB3 gets no env)."""
+    check_algo_config(cfg)
+    spec = ALGOS[cfg.name]
+    model = spec.learner_class(
+        "MlpPolicy",
+        env=None,
+        learning_rate=cfg.learning_rate,
+        buffer_size=1,  # unused: herlab's buffer replaces SB3's
+        tau=1.0 - cfg.polyak,
+        gamma=cfg.gamma,
+        policy_kwargs=dict(net_arch=list(cfg.net_arch)),
+        seed=seed,
+        device="cpu",
+        _init_setup_model=False,
+        **spec.kwargs(cfg),
+    )
+    model.observation_space = spaces.Box(-np.inf, np.inf, shape=(task.obs_dim + task.goal_dim,), dtype=np.float32)
+    model.action_space = task.action_space
+    model.n_envs = 1
+    model.replay_buffer = buffer
+    model._setup_model()
+    normalizer = ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
+    model.normalizer = normalizer
+    model.action_l2 = cfg.action_l2
+    model.target_bounds = (-1.0 / (1.0 - cfg.gamma), 0.0) if (cfg.clip_target and task.sparse) else None
+    return GoalAgent(model, normalizer, exploration, task)

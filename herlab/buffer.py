@@ -1,0 +1,198 @@
+"""The ``buffer`` config group: replay buffers of whole episodes, relabeled at sample time.
+
+Storage is episode-major: slot n holds one episode's states s_0..s_L, achieved goals, desired goals and actions, so
+that a strategy can look up any state of the same episode and a prioritized buffer can keep per-episode data. The
+buffer is a ring over episodes: when full, the oldest episode's slot is overwritten.
+
+Every buffer answers the same two calls, so the trainer never asks which buffer it drives:
+
+- :meth:`ReplayBuffer.sample` returns a :class:`GoalBatch` whose ``weight`` holds importance-sampling weights
+  (all ones for ``uniform`` and ``her``);
+- :meth:`ReplayBuffer.update_priorities` takes the batch and its TD errors after a gradient step (a no-op for
+  ``uniform`` and ``her``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Dict
+
+import numpy as np
+
+from herlab.config import BufferConfig
+from herlab.env import GoalTask
+from herlab.strategy import GoalStrategy
+
+
+@dataclass
+class Episode:
+    """One collected episode of length L = ``len(actions)``.
+
+    :param observation: (L+1, obs_dim) s_0 .. s_L
+    :param achieved_goal: (L+1, goal_dim) m(s_0) .. m(s_L)
+    :param desired_goal: (L, goal_dim) the goal the agent pursued at each step
+    :param action: (L, action_dim)
+    :param success: ``is_success`` at the last step
+    """
+
+    observation: np.ndarray
+    achieved_goal: np.ndarray
+    desired_goal: np.ndarray
+    action: np.ndarray
+    success: bool
+
+    @property
+    def length(self) -> int:
+        return len(self.action)
+
+
+@dataclass
+class GoalBatch:
+    """A sampled minibatch, goals already relabeled and rewards recomputed (raw, unnormalized values)."""
+
+    observation: np.ndarray
+    next_observation: np.ndarray
+    goal: np.ndarray
+    action: np.ndarray
+    reward: np.ndarray  # (B,) r(m(s_{t+1}), goal)
+    done: np.ndarray  # (B,) 1 where the goal is reached in a task that ends on success
+    weight: np.ndarray  # (B,) importance-sampling weights; ones without prioritization
+    episode: np.ndarray  # (B,) slot of the sampled episode
+    t: np.ndarray  # (B,) step of the sampled transition
+    goal_state: np.ndarray  # (B,) state index (in ``goal_episode``) whose achieved goal is ``goal``
+    goal_episode: np.ndarray  # (B,) differs from ``episode`` only for strategy=random
+    relabeled: np.ndarray  # (B,) bool
+
+
+class ReplayBuffer:
+    """Uniform replay over stored transitions, with hindsight relabeling of a fraction of each batch.
+
+    :param task: the env's sizes and vectorized reward
+    :param capacity: transitions; rounded down to whole episodes of ``task.max_steps``
+    :param strategy: goal strategy (:mod:`herlab.strategy`)
+    :param relabel_probability: fraction of sampled transitions whose goal is replaced; 1 - 1/(1+k) for HER,
+        0 for plain replay
+    :param rng: the run's numpy generator
+    """
+
+    def __init__(
+        self,
+        task: GoalTask,
+        capacity: int,
+        strategy: GoalStrategy,
+        relabel_probability: float,
+        rng: np.random.Generator,
+    ) -> None:
+        if not 0.0 <= relabel_probability <= 1.0:
+            raise ValueError(f"relabel_probability must be in [0, 1], got {relabel_probability}")
+        self.task = task
+        self.max_steps = task.max_steps
+        self.n_slots = max(1, capacity // task.max_steps)
+        self.strategy = strategy
+        self.relabel_probability = relabel_probability
+        self.rng = rng
+        T = task.max_steps
+        self.observation = np.zeros((self.n_slots, T + 1, task.obs_dim), dtype=np.float32)
+        self.achieved_goal = np.zeros((self.n_slots, T + 1, task.goal_dim), dtype=np.float32)
+        self.desired_goal = np.zeros((self.n_slots, T, task.goal_dim), dtype=np.float32)
+        self.action = np.zeros((self.n_slots, T, task.action_dim), dtype=np.float32)
+        self.lengths = np.zeros(self.n_slots, dtype=np.int64)
+        self.next_slot = 0
+        self.n_episodes = 0  # stored (<= n_slots)
+        self.n_transitions = 0  # stored
+
+    # -- storing -----------------------------------------------------------------------------------------------
+
+    def add_episode(self, episode: Episode) -> int:
+        """Store a whole episode; returns its slot. Overwrites the oldest episode when full."""
+        L = episode.length
+        if not 1 <= L <= self.max_steps:
+            raise ValueError(f"episode length {L} is outside [1, {self.max_steps}]")
+        slot = self.next_slot
+        self.n_transitions += L - self.lengths[slot]
+        self.observation[slot, : L + 1] = episode.observation
+        self.achieved_goal[slot, : L + 1] = episode.achieved_goal
+        self.desired_goal[slot, :L] = episode.desired_goal
+        self.action[slot, :L] = episode.action.reshape(L, -1)
+        self.lengths[slot] = L
+        self.next_slot = (slot + 1) % self.n_slots
+        self.n_episodes = min(self.n_episodes + 1, self.n_slots)
+        self._on_episode_added(slot)
+        return slot
+
+    def _on_episode_added(self, slot: int) -> None:
+        """Hook for prioritized buffers: the slot was (over)written."""
+
+    # -- sampling ----------------------------------------------------------------------------------------------
+
+    def sample_transitions(self, n: int):
+        """``n`` transitions drawn uniformly from all stored ones: (episode slot, step) arrays."""
+        if self.n_transitions == 0:
+            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+        flat = self.rng.integers(0, self.n_transitions, size=n)
+        ends = np.cumsum(self.lengths)  # empty slots have length 0 and are never drawn
+        ep = np.searchsorted(ends, flat, side="right")
+        t = flat - (ends[ep] - self.lengths[ep])
+        return ep, t
+
+    def _sample_indices(self, n: int):
+        """(episode, step, IS weight) of ``n`` transitions; prioritized buffers override this."""
+        ep, t = self.sample_transitions(n)
+        return ep, t, np.ones(n, dtype=np.float32)
+
+    def sample(self, batch_size: int) -> GoalBatch:
+        """A minibatch of ``batch_size`` transitions, a fraction ``relabel_probability`` of them relabeled."""
+        ep, t, weight = self._sample_indices(batch_size)
+        goal_episode, goal_state = ep.copy(), t.copy()  # placeholders for transitions keeping their goal
+        relabeled = self.rng.random(batch_size) < self.relabel_probability
+        goal = self.desired_goal[ep, t]
+        if relabeled.any():
+            her_ep, her_state = self.strategy(ep[relabeled], t[relabeled], self.lengths, self.rng, self.sample_transitions)
+            goal_episode[relabeled], goal_state[relabeled] = her_ep, her_state
+            goal[relabeled] = self.achieved_goal[her_ep, her_state]
+        next_achieved = self.achieved_goal[ep, t + 1]
+        return GoalBatch(
+            observation=self.observation[ep, t],
+            next_observation=self.observation[ep, t + 1],
+            goal=goal,
+            action=self.action[ep, t],
+            reward=self.task.compute_reward(next_achieved, goal),
+            done=self.task.is_terminal(next_achieved, goal),
+            weight=weight,
+            episode=ep,
+            t=t,
+            goal_state=goal_state,
+            goal_episode=goal_episode,
+            relabeled=relabeled,
+        )
+
+    def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
+        """Receive |TD error| of a sampled batch after a gradient step; uniform replay ignores it."""
+
+    @property
+    def memory_bytes(self) -> int:
+        return sum(a.nbytes for a in (self.observation, self.achieved_goal, self.desired_goal, self.action))
+
+
+def relabel_probability(k: int) -> float:
+    """HER's fraction of relabeled samples for k relabeled goals per real one (seed 002: p = 1 - 1/(1+k))."""
+    return 1.0 - 1.0 / (1.0 + k)
+
+
+BufferBuilder = Callable[[BufferConfig, GoalTask, GoalStrategy, int, np.random.Generator], ReplayBuffer]
+
+
+def _uniform(cfg: BufferConfig, task: GoalTask, strategy: GoalStrategy, k: int, rng) -> ReplayBuffer:
+    return ReplayBuffer(task, cfg.size, strategy, relabel_probability=0.0, rng=rng)
+
+
+def _her(cfg: BufferConfig, task: GoalTask, strategy: GoalStrategy, k: int, rng) -> ReplayBuffer:
+    return ReplayBuffer(task, cfg.size, strategy, relabel_probability=relabel_probability(k), rng=rng)
+
+
+BUFFERS: Dict[str, BufferBuilder] = {"uniform": _uniform, "her": _her}
+
+
+def build_buffer(cfg: BufferConfig, task: GoalTask, strategy: GoalStrategy, k: int, rng) -> ReplayBuffer:
+    """Build the buffer named by ``cfg.name``."""
+    return BUFFERS[cfg.name](cfg, task, strategy, k, rng)

@@ -1,0 +1,183 @@
+"""The ``env`` config group: goal-conditioned tasks (gymnasium-robotics Fetch, and bit flipping).
+
+A :class:`GoalTask` is everything the rest of herlab needs to know about an env: how to make one, the sizes of
+observation, goal and action, the episode length, and the vectorized reward and termination functions that the
+replay buffer calls after relabeling a goal.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.envs import BitFlippingEnv
+
+from herlab.config import ConfigError, EnvConfig
+
+BIT_FLIPPING_ID = "BitFlipping"
+
+
+class RandomGoalBitFlippingEnv(BitFlippingEnv):
+    """SB3's bit flipping env, with a uniform random goal drawn at every reset as in the HER paper (seed 000).
+
+    SB3's own env keeps the goal fixed at all ones; ``env.random_goal=false`` selects that behaviour.
+    """
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        obs, info = super().reset(seed=seed, options=options)
+        self.desired_goal = self._obs_space.sample().astype(self.desired_goal.dtype)
+        return self._get_obs(), info
+
+
+@dataclass
+class GoalTask:
+    """A goal-conditioned task as herlab's buffers and trainer see it.
+
+    :param make: builds a fresh env
+    :param obs_dim: size of ``observation``
+    :param goal_dim: size of ``achieved_goal`` / ``desired_goal``
+    :param action_space: the env's action space (Box for ddpg/td3, Discrete for dqn)
+    :param max_steps: the longest an episode can be
+    :param compute_reward: vectorized ``r(achieved_goal, desired_goal)`` over a leading batch axis
+    :param terminates_on_success: whether reaching the goal ends the episode (bit flipping) or not (Fetch)
+    :param sparse: rewards are -1/0, so the TD target can be clipped to [-1/(1-gamma), 0]
+    """
+
+    make: Callable[[], gym.Env]
+    obs_dim: int
+    goal_dim: int
+    action_space: gym.spaces.Space
+    max_steps: int
+    compute_reward: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    terminates_on_success: bool
+    sparse: bool
+
+    @property
+    def discrete(self) -> bool:
+        return isinstance(self.action_space, gym.spaces.Discrete)
+
+    @property
+    def action_dim(self) -> int:
+        return 1 if self.discrete else int(np.prod(self.action_space.shape))
+
+    def is_terminal(self, achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        """Vectorized done flag after relabeling: only tasks that end on success have terminal transitions."""
+        if not self.terminates_on_success:
+            return np.zeros(len(achieved_goal), dtype=np.float32)
+        return (self.compute_reward(achieved_goal, desired_goal) == 0).astype(np.float32)
+
+
+def _register_robotics() -> None:
+    # gymnasium-robotics prints a notice about its Adroit envs on import; herlab uses only Fetch, so keep it out of
+    # every run's output.
+    with contextlib.redirect_stderr(io.StringIO()):
+        import gymnasium_robotics
+
+    gym.register_envs(gymnasium_robotics)
+
+
+def validate_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
+    """Refuse an env config that cannot be built, before any work starts."""
+    if cfg.id == BIT_FLIPPING_ID:
+        if cfg.n_bits < 1:
+            raise ConfigError(f"env.n_bits={cfg.n_bits!r} is not allowed: an integer >= 1")
+        if cfg.max_steps is not None and cfg.max_steps < 1:
+            raise ConfigError(f"env.max_steps={cfg.max_steps!r} is not allowed: an integer >= 1, or null (n_bits)")
+        if cfg.continuous is not None and cfg.continuous == discrete_algo:
+            kind = "continuous" if cfg.continuous else "discrete"
+            raise ConfigError(
+                f"env.continuous={cfg.continuous!r} is not allowed with this algo: it gives a {kind}-action env; "
+                f"use {'algo=dqn' if cfg.continuous is False else 'algo=ddpg or algo=td3'} or env.continuous=null"
+            )
+        return
+    _register_robotics()
+    try:
+        spec = gym.spec(cfg.id)
+    except gym.error.Error as err:
+        raise ConfigError(
+            f"env.id={cfg.id!r} is not allowed: gymnasium does not know it ({err}); use a Fetch id such as "
+            f"'FetchReach-v4' or {BIT_FLIPPING_ID!r}"
+        ) from None
+    if discrete_algo:
+        raise ConfigError(
+            f"env={cfg.name} ({spec.id}) has continuous actions, which algo=dqn cannot act in: "
+            "use algo=ddpg or algo=td3, or env=bit_flip"
+        )
+
+
+def make_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
+    """Build the :class:`GoalTask` of an env config (validated by :func:`validate_env_config` first)."""
+    validate_env_config(cfg, discrete_algo=discrete)
+    if cfg.id == BIT_FLIPPING_ID:
+        return _bit_flipping_task(cfg, discrete)
+    return _gymnasium_task(cfg)
+
+
+def _bit_flipping_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
+    max_steps = cfg.max_steps if cfg.max_steps is not None else cfg.n_bits
+    env_class = RandomGoalBitFlippingEnv if cfg.random_goal else BitFlippingEnv
+
+    def make() -> gym.Env:
+        return env_class(n_bits=cfg.n_bits, continuous=not discrete, max_steps=max_steps)
+
+    probe = make()
+
+    def compute_reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        return -(np.abs(achieved_goal - desired_goal).sum(axis=-1) > 0).astype(np.float32)
+
+    return GoalTask(
+        make=make,
+        obs_dim=cfg.n_bits,
+        goal_dim=cfg.n_bits,
+        action_space=probe.action_space,
+        max_steps=max_steps,
+        compute_reward=compute_reward,
+        terminates_on_success=True,
+        sparse=True,
+    )
+
+
+def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
+    _register_robotics()
+    probe = gym.make(cfg.id)
+    space = probe.observation_space
+    if not (isinstance(space, gym.spaces.Dict) and {"observation", "achieved_goal", "desired_goal"} <= set(space)):
+        raise ConfigError(
+            f"env.id={cfg.id!r} is not allowed: herlab needs a goal-conditioned env whose observation is a Dict "
+            "with observation, achieved_goal and desired_goal"
+        )
+    if not isinstance(probe.action_space, gym.spaces.Box):
+        raise ConfigError(f"env.id={cfg.id!r} has action space {probe.action_space}; ddpg and td3 need a Box")
+    low, high = probe.action_space.low, probe.action_space.high
+    if not (np.all(low == -1.0) and np.all(high == 1.0)):
+        raise ConfigError(f"env.id={cfg.id!r} has action bounds [{low}, {high}]; herlab's policies act in [-1, 1]")
+    max_steps = probe.spec.max_episode_steps
+    if max_steps is None:
+        raise ConfigError(f"env.id={cfg.id!r} has no max_episode_steps; herlab stores whole episodes")
+    unwrapped = probe.unwrapped
+
+    def compute_reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        # Fetch's compute_reward is vectorized over a leading batch axis and ignores info.
+        return np.asarray(unwrapped.compute_reward(achieved_goal, desired_goal, None), dtype=np.float32)
+
+    return GoalTask(
+        make=lambda: gym.make(cfg.id),
+        obs_dim=int(space["observation"].shape[0]),
+        goal_dim=int(space["desired_goal"].shape[0]),
+        action_space=probe.action_space,
+        max_steps=int(max_steps),
+        compute_reward=compute_reward,
+        terminates_on_success=False,
+        sparse=cfg.sparse,
+    )
+
+
+def reset_seeded(env: gym.Env, seed: Optional[int]) -> None:
+    """Seed an env's own RNGs once; later resets without a seed continue from there."""
+    env.reset(seed=seed)
+    env.action_space.seed(seed)

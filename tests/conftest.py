@@ -1,0 +1,55 @@
+"""Shared helpers: compose herlab's config the way `python -m herlab` does, and run the CLI."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import List
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from herlab.config import Config, register, to_config
+
+REPO = Path(__file__).resolve().parent.parent
+CONF = REPO / "conf"
+GROUPS = ("algo", "buffer", "strategy", "noise", "env", "budget")
+
+register()
+
+
+def compose_cfg(overrides: List[str] = ()):
+    """The DictConfig `python -m herlab OVERRIDES` would see."""
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+def typed_cfg(overrides: List[str] = ()) -> Config:
+    """The validated typed config of those overrides."""
+    return to_config(compose_cfg(overrides))
+
+
+def group_options(group: str) -> List[str]:
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+def run_cli(args: List[str], cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
+    """Run `python -m herlab ARGS` in ``cwd``, one torch thread, no progress bar."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", HYDRA_FULL_ERROR="0")
+    return subprocess.run(
+        [sys.executable, "-m", "herlab", "progress=false", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+@pytest.fixture
+def tiny_reach() -> List[str]:
+    return ["budget=tiny", "env=fetch_reach", "progress=false"]
