@@ -41,7 +41,7 @@ def run_cli(args: List[str], cwd: Path, timeout: float = 300) -> subprocess.Comp
     """Run `python -m herlab ARGS` in ``cwd``, one torch thread, no progress bar."""
     env = dict(os.environ, OMP_NUM_THREADS="1", HYDRA_FULL_ERROR="0")
     return subprocess.run(
-        [sys.executable, "-m", "herlab", "progress=false", *args],
+        [sys.executable, "-m", "herlab", *args, "progress=false"],
         cwd=cwd,
         env=env,
         capture_output=True,

@@ -1,0 +1,146 @@
+"""DDPG, TD3 and DQN train steps: SB3 classes, normalization, target clipping, action L2, IS weights, |TD| out."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3 import DDPG, DQN, TD3
+
+from herlab.algo import ALGOS, HerlabDDPG, HerlabDQN, HerlabTD3, Normalizer, build_agent
+from herlab.buffer import ReplayBuffer
+from herlab.config import AlgoConfig, NoiseConfig
+from herlab.env import make_task
+from herlab.noise import Exploration
+from herlab.strategy import STRATEGIES
+
+from conftest import typed_cfg
+from helpers import line_episode, line_task
+
+
+class RecordingBuffer(ReplayBuffer):
+    """A HER buffer that can force IS weights and records the priority updates it receives."""
+
+    forced_weight = None
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.updates = []
+
+    def _sample_indices(self, n):
+        ep, t, weight = super()._sample_indices(n)
+        return ep, t, (weight if self.forced_weight is None else self.forced_weight[:n])
+
+    def update_priorities(self, batch, td_error):
+        self.updates.append((batch, td_error))
+
+
+def agent_for(algo: str, task=None, **algo_overrides):
+    base = typed_cfg([f"algo={algo}"] + (["env=bit_flip", "noise=none"] if algo == "dqn" else []))
+    cfg = base.algo
+    for key, value in algo_overrides.items():
+        setattr(cfg, key, value)
+    if task is None:
+        task = make_task(base.env, discrete=ALGOS[algo].discrete) if algo == "dqn" else line_task(5)
+    buffer = RecordingBuffer(task, 1000, STRATEGIES["future"], 0.8, np.random.default_rng(0))
+    for n in range(4):
+        if algo == "dqn":
+            episode = line_episode(5, offset=0.0)
+            bits = (np.arange(6)[:, None] >> np.arange(task.obs_dim)) & 1
+            episode.observation = bits.astype(np.float32)
+            episode.achieved_goal = bits.astype(np.float32)
+            episode.desired_goal = np.ones((5, task.goal_dim), np.float32)
+            episode.action = np.arange(5, dtype=np.float32)[:, None] % task.action_space.n
+        else:
+            episode = line_episode(5, offset=float(n))
+        buffer.add_episode(episode)
+    action_dim = int(task.action_space.n) if task.discrete else task.action_dim
+    exploration = Exploration(NoiseConfig(name="none", random_eps=0.0), action_dim, task.discrete, np.random.default_rng(0))
+    agent = build_agent(cfg, task, buffer, exploration, seed=0)
+    for n in range(4):
+        agent.normalizer.update(line_episode(5, offset=float(n))) if algo != "dqn" else None
+    return agent, buffer
+
+
+def test_learners_are_sb3_classes():
+    assert issubclass(HerlabDDPG, DDPG) and issubclass(HerlabTD3, TD3) and issubclass(HerlabDQN, DQN)
+    ddpg, _ = agent_for("ddpg")
+    td3, _ = agent_for("td3")
+    assert len(ddpg.model.critic.q_networks) == 1 and ddpg.model.policy_delay == 1
+    assert len(td3.model.critic.q_networks) == 2 and td3.model.policy_delay == 2
+    assert td3.model.target_policy_noise == 0.2
+    widths = [m.out_features for m in ddpg.model.actor.mu if isinstance(m, th.nn.Linear)]
+    assert widths == [256, 256, 256, 1]
+    assert ddpg.model.tau == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+def test_train_step_updates_networks_and_reports_td_errors(algo):
+    agent, buffer = agent_for(algo)
+    before = [p.detach().clone() for p in agent.model.policy.parameters()]
+    stats = agent.train(n_batches=4, batch_size=32)
+    assert agent.n_updates == 4
+    assert np.isfinite(stats.critic_loss) and np.isfinite(stats.q_mean)
+    assert (stats.actor_loss is None) == (algo == "dqn")
+    after = list(agent.model.policy.parameters())
+    assert any(not th.equal(a, b) for a, b in zip(before, after))
+    assert len(buffer.updates) == 4
+    for batch, td_error in buffer.updates:
+        assert td_error.shape == (32,) and (td_error >= 0).all()
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+def test_zero_importance_weights_leave_the_critic_unchanged(algo):
+    agent, buffer = agent_for(algo)
+    buffer.forced_weight = np.zeros(32, dtype=np.float32)
+    critic = agent.model.q_net if algo == "dqn" else agent.model.critic
+    before = [p.detach().clone() for p in critic.parameters()]
+    agent.train(n_batches=1, batch_size=32)
+    assert all(th.equal(a, b) for a, b in zip(before, critic.parameters()))
+
+
+def _td_errors_with_optimistic_target(clip_target: bool) -> np.ndarray:
+    agent, buffer = agent_for("ddpg", clip_target=clip_target)
+    with th.no_grad():  # a target critic that says Q' = 1e4 everywhere
+        for p in agent.model.critic_target.parameters():
+            p.fill_(0.0)
+        agent.model.critic_target.q_networks[0][-1].bias.fill_(1e4)
+    agent.train(n_batches=1, batch_size=32)
+    return buffer.updates[-1][1]
+
+
+def test_td_target_is_clipped_to_the_sparse_reward_range():
+    agent, _ = agent_for("ddpg")
+    assert agent.model.target_bounds == (pytest.approx(-50.0), 0.0)  # [-1/(1-gamma), 0]
+    assert _td_errors_with_optimistic_target(clip_target=True).max() < 10.0  # target clipped to <= 0
+    assert _td_errors_with_optimistic_target(clip_target=False).min() > 9000.0  # r + 0.98 * 1e4
+
+
+def test_action_l2_penalty_enters_the_actor_loss():
+    losses = {}
+    for weight in (0.0, 1000.0):
+        agent, _ = agent_for("ddpg", action_l2=weight)
+        losses[weight] = agent.train(n_batches=1, batch_size=64).actor_loss
+    assert losses[1000.0] > losses[0.0] + 1.0
+
+
+def test_normalizer_matches_running_mean_std_and_clips():
+    norm = Normalizer(2, eps=0.01, clip=5.0)
+    data = np.random.default_rng(0).normal([3.0, -2.0], [2.0, 0.001], size=(5000, 2))
+    norm.update(data)
+    out = norm(data)
+    assert abs(out[:, 0].mean()) < 0.05 and abs(out[:, 0].std() - 1.0) < 0.05
+    # std below eps: divided by eps, not by the tiny std
+    assert np.abs(out[:, 1]).max() < 1.0
+    assert np.abs(norm(np.array([[1e6, 0.0]]))).max() == 5.0
+    raw = Normalizer(2, eps=0.01, clip=5.0, enabled=False)
+    raw.update(data)
+    np.testing.assert_allclose(raw(data[:3]), data[:3].astype(np.float32))
+
+
+def test_greedy_action_is_deterministic_and_in_bounds():
+    agent, _ = agent_for("td3")
+    obs, goal = np.array([1.0, 0.0], np.float32), np.array([3.0], np.float32)
+    a1, a2 = agent.act(obs, goal, explore=False), agent.act(obs, goal, explore=False)
+    np.testing.assert_array_equal(a1, a2)
+    assert a1.shape == (1,) and np.abs(a1).max() <= 1.0

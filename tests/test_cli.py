@@ -1,0 +1,35 @@
+"""`python -m herlab` end to end: a single run and a sweep, each run in a folder of its own named with its seed."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+
+from conftest import run_cli
+
+
+def test_single_run_prints_success_and_folder(tmp_path):
+    result = run_cli(["budget=tiny", f"hydra.run.dir={tmp_path}/single"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "final success rate:" in result.stdout
+    assert f"run folder: {tmp_path}/single" in result.stdout
+    assert (tmp_path / "single" / ".hydra" / "config.yaml").exists()
+
+
+def test_sweep_writes_one_folder_per_run(tmp_path):
+    sweep = tmp_path / "sweep"
+    result = run_cli(
+        ["-m", "budget=tiny", "buffer=uniform,her", "strategy=final,future", "seed=0,1", f"hydra.sweep.dir={sweep}"],
+        cwd=tmp_path,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    runs = sorted(p.parent for p in sweep.rglob("run.json"))
+    assert len(runs) == 8 and len({r.name for r in runs}) == 8
+    for folder in runs:
+        assert folder.name.endswith(("seed=0", "seed=1")) and "buffer=" in folder.name
+        info = json.loads((folder / "run.json").read_text())
+        assert info["status"] == "completed"
+        assert len(pd.read_csv(folder / "metrics.csv")) == 2
+        assert (folder / ".hydra" / "config.yaml").exists()

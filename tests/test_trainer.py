@@ -1,0 +1,76 @@
+"""The trainer and its run folder: columns, run.json, determinism, seeding, failures."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+
+from herlab.config import Seeding
+from herlab.run_folder import METRICS_COLUMNS
+from herlab.trainer import derive_seeds, train
+
+from conftest import typed_cfg
+
+TINY = ["budget=tiny", "progress=false"]
+
+
+def run(tmp_path, name, overrides):
+    folder = tmp_path / name
+    train(typed_cfg(TINY + overrides), folder)
+    return pd.read_csv(folder / "metrics.csv"), json.loads((folder / "run.json").read_text())
+
+
+def test_run_folder_holds_metrics_and_run_json(tmp_path):
+    metrics, info = run(tmp_path, "a", [])
+    assert tuple(metrics.columns) == METRICS_COLUMNS
+    assert len(metrics) == 2
+    assert info["status"] == "completed" and info["epochs_completed"] == 2
+    assert info["final_success_rate"] == metrics.success_rate.iloc[-1]
+    assert set(info["versions"]) >= {"herlab", "torch", "stable-baselines3", "gymnasium", "gymnasium-robotics",
+                                     "mujoco"}
+    assert all(info["versions"].values())
+
+
+@pytest.mark.parametrize("overrides", [[], ["algo=td3", "noise=ou", "strategy=random"],
+                                       ["algo=dqn", "env=bit_flip", "noise=none", "strategy=episode"]])
+def test_same_config_and_seed_give_identical_metrics(tmp_path, overrides):
+    first, _ = run(tmp_path, "first", overrides)
+    second, _ = run(tmp_path, "second", overrides)
+    pd.testing.assert_frame_equal(first.drop(columns="wall_s"), second.drop(columns="wall_s"))
+    other_seed, _ = run(tmp_path, "other", overrides + ["seed=1"])
+    assert not first.drop(columns="wall_s").equals(other_seed.drop(columns="wall_s"))
+
+
+def test_dqn_has_no_actor_loss(tmp_path):
+    metrics, _ = run(tmp_path, "dqn", ["algo=dqn", "env=bit_flip", "noise=none"])
+    assert metrics.actor_loss.isna().all() and metrics.critic_loss.notna().all()
+
+
+def test_seeding_shared_and_independent():
+    shared = derive_seeds(7, Seeding.shared)
+    assert shared.env == shared.numpy == shared.torch == 7
+    independent = derive_seeds(7, Seeding.independent)
+    assert len({independent.env, independent.numpy, independent.torch}) == 3
+    assert independent == derive_seeds(7, Seeding.independent) != derive_seeds(8, Seeding.independent)
+
+
+def test_independent_seeding_changes_the_run(tmp_path):
+    shared, _ = run(tmp_path, "shared", [])
+    independent, _ = run(tmp_path, "independent", ["seeding=independent"])
+    assert not shared.drop(columns="wall_s").equals(independent.drop(columns="wall_s"))
+
+
+def test_a_failing_run_is_marked_failed_with_its_error(tmp_path, monkeypatch):
+    from herlab import algo
+
+    def broken(self, n_batches, batch_size):
+        raise RuntimeError("exploded on purpose")
+
+    monkeypatch.setattr(algo.GoalAgent, "train", broken)
+    with pytest.raises(RuntimeError, match="on purpose"):
+        train(typed_cfg(TINY), tmp_path)
+    info = json.loads((tmp_path / "run.json").read_text())
+    assert info["status"] == "failed" and info["final_success_rate"] is None
+    assert info["error"]["type"] == "RuntimeError" and "on purpose" in info["error"]["traceback"]
