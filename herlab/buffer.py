@@ -15,13 +15,13 @@ Every buffer answers the same two calls, so the trainer never asks which buffer 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Dict
+from typing import Callable, Dict, Optional
 
 import numpy as np
 
 from herlab.config import BufferConfig
 from herlab.env import GoalTask
-from herlab.strategy import GoalStrategy
+from herlab.strategy import STRATEGIES
 
 
 @dataclass
@@ -62,6 +62,20 @@ class GoalBatch:
     goal_state: np.ndarray  # (B,) state index (in ``goal_episode``) whose achieved goal is ``goal``
     goal_episode: np.ndarray  # (B,) differs from ``episode`` only for strategy=random
     relabeled: np.ndarray  # (B,) bool
+    pair: Optional[np.ndarray] = None  # (B,) hgr: index of the sampled (transition, goal) pair, -1 if none
+
+
+@dataclass
+class Draw:
+    """What a buffer decided to put in a batch, before any data is gathered."""
+
+    episode: np.ndarray
+    t: np.ndarray
+    relabeled: np.ndarray
+    goal_episode: np.ndarray
+    goal_state: np.ndarray
+    weight: np.ndarray
+    pair: Optional[np.ndarray] = None
 
 
 class ReplayBuffer:
@@ -69,7 +83,7 @@ class ReplayBuffer:
 
     :param task: the env's sizes and vectorized reward
     :param capacity: transitions; rounded down to whole episodes of ``task.max_steps``
-    :param strategy: goal strategy (:mod:`herlab.strategy`)
+    :param strategy: name of the goal strategy (:mod:`herlab.strategy`)
     :param relabel_probability: fraction of sampled transitions whose goal is replaced; 1 - 1/(1+k) for HER,
         0 for plain replay
     :param rng: the run's numpy generator
@@ -79,7 +93,7 @@ class ReplayBuffer:
         self,
         task: GoalTask,
         capacity: int,
-        strategy: GoalStrategy,
+        strategy: str,
         relabel_probability: float,
         rng: np.random.Generator,
     ) -> None:
@@ -88,7 +102,8 @@ class ReplayBuffer:
         self.task = task
         self.max_steps = task.max_steps
         self.n_slots = max(1, capacity // task.max_steps)
-        self.strategy = strategy
+        self.strategy_name = strategy
+        self.strategy = STRATEGIES[strategy]
         self.relabel_probability = relabel_probability
         self.rng = rng
         T = task.max_steps
@@ -135,35 +150,42 @@ class ReplayBuffer:
         t = flat - (ends[ep] - self.lengths[ep])
         return ep, t
 
-    def _sample_indices(self, n: int):
-        """(episode, step, IS weight) of ``n`` transitions; prioritized buffers override this."""
-        ep, t = self.sample_transitions(n)
-        return ep, t, np.ones(n, dtype=np.float32)
-
-    def sample(self, batch_size: int) -> GoalBatch:
-        """A minibatch of ``batch_size`` transitions, a fraction ``relabel_probability`` of them relabeled."""
-        ep, t, weight = self._sample_indices(batch_size)
-        goal_episode, goal_state = ep.copy(), t.copy()  # placeholders for transitions keeping their goal
-        relabeled = self.rng.random(batch_size) < self.relabel_probability
-        goal = self.desired_goal[ep, t]
+    def relabel(self, ep: np.ndarray, t: np.ndarray):
+        """Pick which transitions get a hindsight goal, and from which state: (relabeled, goal_episode, goal_state).
+        Transitions keeping their goal carry their own (episode, t) as placeholders."""
+        relabeled = self.rng.random(len(ep)) < self.relabel_probability
+        goal_episode, goal_state = ep.copy(), t.copy()
         if relabeled.any():
             her_ep, her_state = self.strategy(ep[relabeled], t[relabeled], self.lengths, self.rng, self.sample_transitions)
             goal_episode[relabeled], goal_state[relabeled] = her_ep, her_state
-            goal[relabeled] = self.achieved_goal[her_ep, her_state]
-        next_achieved = self.achieved_goal[ep, t + 1]
+        return relabeled, goal_episode, goal_state
+
+    def draw(self, n: int) -> Draw:
+        """Which transitions and goals a batch holds, with their IS weights; prioritized buffers override this."""
+        ep, t = self.sample_transitions(n)
+        relabeled, goal_episode, goal_state = self.relabel(ep, t)
+        return Draw(ep, t, relabeled, goal_episode, goal_state, weight=np.ones(n, dtype=np.float32))
+
+    def sample(self, batch_size: int) -> GoalBatch:
+        """A minibatch of ``batch_size`` transitions, goals relabeled and rewards recomputed."""
+        d = self.draw(batch_size)
+        goal = self.desired_goal[d.episode, d.t]
+        goal[d.relabeled] = self.achieved_goal[d.goal_episode[d.relabeled], d.goal_state[d.relabeled]]
+        next_achieved = self.achieved_goal[d.episode, d.t + 1]
         return GoalBatch(
-            observation=self.observation[ep, t],
-            next_observation=self.observation[ep, t + 1],
+            observation=self.observation[d.episode, d.t],
+            next_observation=self.observation[d.episode, d.t + 1],
             goal=goal,
-            action=self.action[ep, t],
+            action=self.action[d.episode, d.t],
             reward=self.task.compute_reward(next_achieved, goal),
             done=self.task.is_terminal(next_achieved, goal),
-            weight=weight,
-            episode=ep,
-            t=t,
-            goal_state=goal_state,
-            goal_episode=goal_episode,
-            relabeled=relabeled,
+            weight=d.weight,
+            episode=d.episode,
+            t=d.t,
+            goal_state=d.goal_state,
+            goal_episode=d.goal_episode,
+            relabeled=d.relabeled,
+            pair=d.pair,
         )
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
@@ -179,20 +201,35 @@ def relabel_probability(k: int) -> float:
     return 1.0 - 1.0 / (1.0 + k)
 
 
-BufferBuilder = Callable[[BufferConfig, GoalTask, GoalStrategy, int, np.random.Generator], ReplayBuffer]
+BufferBuilder = Callable[..., ReplayBuffer]
 
 
-def _uniform(cfg: BufferConfig, task: GoalTask, strategy: GoalStrategy, k: int, rng) -> ReplayBuffer:
+def _uniform(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
     return ReplayBuffer(task, cfg.size, strategy, relabel_probability=0.0, rng=rng)
 
 
-def _her(cfg: BufferConfig, task: GoalTask, strategy: GoalStrategy, k: int, rng) -> ReplayBuffer:
+def _her(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
     return ReplayBuffer(task, cfg.size, strategy, relabel_probability=relabel_probability(k), rng=rng)
 
 
-BUFFERS: Dict[str, BufferBuilder] = {"uniform": _uniform, "her": _her}
+def _per(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
+    from herlab.per import PrioritizedReplayBuffer
+
+    return PrioritizedReplayBuffer(task, cfg.size, strategy, relabel_probability(k), rng, cfg, total_batches)
 
 
-def build_buffer(cfg: BufferConfig, task: GoalTask, strategy: GoalStrategy, k: int, rng) -> ReplayBuffer:
-    """Build the buffer named by ``cfg.name``."""
-    return BUFFERS[cfg.name](cfg, task, strategy, k, rng)
+def _hgr(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
+    from herlab.hgr import HindsightGoalRankingBuffer
+
+    return HindsightGoalRankingBuffer(task, cfg.size, strategy, relabel_probability(k), rng, cfg, total_batches)
+
+
+BUFFERS: Dict[str, BufferBuilder] = {"uniform": _uniform, "her": _her, "per": _per, "hgr": _hgr}
+
+
+def build_buffer(
+    cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng: np.random.Generator, total_batches: int = 1
+) -> ReplayBuffer:
+    """Build the buffer named by ``cfg.name``; ``total_batches`` (the run's gradient steps) sets the length of the
+    importance-sampling schedules of prioritized buffers."""
+    return BUFFERS[cfg.name](cfg, task, strategy, k, rng, max(1, total_batches))

@@ -52,10 +52,16 @@ class AlgoConfig:
 
 @dataclass
 class BufferConfig:
-    """Replay buffer. ``uniform`` replays stored transitions as they were; ``her`` relabels goals at sample time."""
+    """Replay buffer. ``uniform`` replays stored transitions as they were; ``her`` relabels goals at sample time;
+    ``per`` adds proportional prioritization over transitions; ``hgr`` ranks episodes and (transition, goal) pairs."""
 
-    name: str = MISSING  # uniform | her
+    name: str = MISSING  # uniform | her | per | hgr
     size: int = 1_000_000  # capacity in transitions
+    alpha: float = 0.6  # per, hgr: P ~ p^alpha over transitions (per) or episodes (hgr)
+    beta0: float = 0.4  # per, hgr: IS exponent, annealed linearly to 1 over the run's gradient steps
+    alpha_pair: float = 0.6  # hgr: alpha' of the pairs within an episode
+    beta0_pair: float = 0.4  # hgr: beta0' of the pairs, annealed to 1
+    eps: float = 1e-6  # per, hgr: p = |delta| + eps
 
 
 @dataclass
@@ -187,6 +193,12 @@ def validate(cfg: Config) -> None:
     )
     _require(0.0 <= cfg.noise.random_eps <= 1.0, "noise.random_eps", cfg.noise.random_eps, "a float in [0, 1]")
     _require(cfg.noise.sigma >= 0.0, "noise.sigma", cfg.noise.sigma, "a float >= 0")
+    for key in ("alpha", "alpha_pair"):
+        _require(getattr(cfg.buffer, key) >= 0, f"buffer.{key}", getattr(cfg.buffer, key), "a float >= 0")
+    for key in ("beta0", "beta0_pair"):
+        value = getattr(cfg.buffer, key)
+        _require(0.0 <= value <= 1.0, f"buffer.{key}", value, "a float in [0, 1]")
+    _require(cfg.buffer.eps > 0, "buffer.eps", cfg.buffer.eps, "a float > 0")
     _require(cfg.buffer.size >= 1, "buffer.size", cfg.buffer.size, "an integer >= 1 (transitions)")
     for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes"):
         value = getattr(cfg.budget, key)

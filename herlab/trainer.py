@@ -16,7 +16,6 @@ import numpy as np
 import torch as th
 from tqdm import tqdm
 
-from herlab import strategy as strategies
 from herlab.algo import ALGOS, GoalAgent, build_agent
 from herlab.buffer import Episode, build_buffer
 from herlab.config import Config, Seeding
@@ -98,7 +97,8 @@ def _train(cfg: Config, folder: RunFolder) -> RunResult:
     discrete = ALGOS[cfg.algo.name].discrete
     task = make_task(cfg.env, discrete=discrete)
     rng = np.random.default_rng(seeds.numpy)
-    buffer = build_buffer(cfg.buffer, task, strategies.STRATEGIES[cfg.strategy.name], cfg.k, rng)
+    total_batches = cfg.budget.epochs * cfg.budget.cycles * cfg.budget.batches_per_cycle
+    buffer = build_buffer(cfg.buffer, task, cfg.strategy.name, cfg.k, rng, total_batches)
     action_dim = int(task.action_space.n) if discrete else task.action_dim
     exploration = Exploration(cfg.noise, action_dim, discrete, rng)
     agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch)

@@ -12,7 +12,6 @@ from herlab.buffer import ReplayBuffer
 from herlab.config import AlgoConfig, NoiseConfig
 from herlab.env import make_task
 from herlab.noise import Exploration
-from herlab.strategy import STRATEGIES
 
 from conftest import typed_cfg
 from helpers import line_episode, line_task
@@ -27,9 +26,11 @@ class RecordingBuffer(ReplayBuffer):
         super().__init__(*args, **kwargs)
         self.updates = []
 
-    def _sample_indices(self, n):
-        ep, t, weight = super()._sample_indices(n)
-        return ep, t, (weight if self.forced_weight is None else self.forced_weight[:n])
+    def draw(self, n):
+        d = super().draw(n)
+        if self.forced_weight is not None:
+            d.weight = self.forced_weight[:n]
+        return d
 
     def update_priorities(self, batch, td_error):
         self.updates.append((batch, td_error))
@@ -42,7 +43,7 @@ def agent_for(algo: str, task=None, **algo_overrides):
         setattr(cfg, key, value)
     if task is None:
         task = make_task(base.env, discrete=ALGOS[algo].discrete) if algo == "dqn" else line_task(5)
-    buffer = RecordingBuffer(task, 1000, STRATEGIES["future"], 0.8, np.random.default_rng(0))
+    buffer = RecordingBuffer(task, 1000, "future", 0.8, np.random.default_rng(0))
     for n in range(4):
         if algo == "dqn":
             episode = line_episode(5, offset=0.0)

@@ -17,7 +17,7 @@ L = 5
 
 def filled(name: str, k: int, strategy: str = "future", task=None, episodes=4):
     task = task or line_task(L)
-    buffer = build_buffer(BufferConfig(name=name, size=1000), task, STRATEGIES[strategy], k, np.random.default_rng(1))
+    buffer = build_buffer(BufferConfig(name=name, size=1000), task, strategy, k, np.random.default_rng(1))
     for n in range(episodes):
         buffer.add_episode(line_episode(L, offset=10.0 * n))
     return buffer
@@ -73,7 +73,7 @@ def test_transitions_are_consistent_with_the_stored_episode():
 
 def test_ring_overwrites_the_oldest_episode():
     task = line_task(L)
-    buffer = build_buffer(BufferConfig(name="her", size=3 * L), task, STRATEGIES["future"], 4, np.random.default_rng(0))
+    buffer = build_buffer(BufferConfig(name="her", size=3 * L), task, "future", 4, np.random.default_rng(0))
     assert buffer.n_slots == 3
     for n in range(5):  # episodes 0..4; slots end with 3, 4, 2
         buffer.add_episode(line_episode(L, offset=10.0 * n))
@@ -87,7 +87,7 @@ def test_ring_overwrites_the_oldest_episode():
 
 def test_sampling_is_uniform_over_transitions_with_unequal_lengths():
     task = line_task(L)
-    buffer = build_buffer(BufferConfig(name="uniform", size=100), task, STRATEGIES["future"], 0, np.random.default_rng(0))
+    buffer = build_buffer(BufferConfig(name="uniform", size=100), task, "future", 0, np.random.default_rng(0))
     buffer.add_episode(line_episode(1, offset=0.0))
     buffer.add_episode(line_episode(4, offset=10.0))
     ep = buffer.sample(50_000).episode
@@ -96,7 +96,7 @@ def test_sampling_is_uniform_over_transitions_with_unequal_lengths():
 
 
 def test_empty_buffer_and_bad_episode_are_refused():
-    buffer = build_buffer(BufferConfig(name="her", size=100), line_task(L), STRATEGIES["future"], 4,
+    buffer = build_buffer(BufferConfig(name="her", size=100), line_task(L), "future", 4,
                           np.random.default_rng(0))
     with pytest.raises(RuntimeError, match="empty"):
         buffer.sample(4)

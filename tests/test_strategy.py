@@ -15,7 +15,7 @@ N = 20_000
 
 
 def her_buffer(strategy: str, episodes=((L, 0.0),)) -> ReplayBuffer:
-    buffer = ReplayBuffer(line_task(L), capacity=100, strategy=STRATEGIES[strategy], relabel_probability=1.0,
+    buffer = ReplayBuffer(line_task(L), capacity=100, strategy=strategy, relabel_probability=1.0,
                           rng=np.random.default_rng(0))
     for length, offset in episodes:
         buffer.add_episode(line_episode(length, offset))

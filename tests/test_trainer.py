@@ -74,3 +74,14 @@ def test_a_failing_run_is_marked_failed_with_its_error(tmp_path, monkeypatch):
     info = json.loads((tmp_path / "run.json").read_text())
     assert info["status"] == "failed" and info["final_success_rate"] is None
     assert info["error"]["type"] == "RuntimeError" and "on purpose" in info["error"]["traceback"]
+
+
+ALGO_OVERRIDES = {"ddpg": ["algo=ddpg"], "td3": ["algo=td3"], "dqn": ["algo=dqn", "env=bit_flip", "noise=none"]}
+
+
+@pytest.mark.parametrize("buffer", ["uniform", "her", "per", "hgr"])
+@pytest.mark.parametrize("algo", sorted(ALGO_OVERRIDES))
+def test_every_algo_trains_with_every_buffer(tmp_path, algo, buffer):
+    metrics, info = run(tmp_path, f"{algo}-{buffer}", ALGO_OVERRIDES[algo] + [f"buffer={buffer}"])
+    assert info["status"] == "completed" and len(metrics) == 2
+    assert metrics.critic_loss.notna().all() and (metrics.updates > 0).all()

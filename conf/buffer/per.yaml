@@ -1,0 +1,7 @@
+# Prioritized experience replay (Schaul et al. 2015) over stored transitions, with HER relabeling at sample time
+# (the HER+PER report, seed 002): P(i) = p_i^alpha / sum p^alpha, p = |delta| + eps, IS weights (N P(i))^-beta.
+name: per
+size: 1000000
+alpha: 0.6
+beta0: 0.4
+eps: 1.0e-6

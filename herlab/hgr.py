@@ -1,0 +1,168 @@
+"""``buffer=hgr``: hindsight goal ranking (Luu & Yoo 2021; the HGR presentation, seed 001).
+
+Two levels of prioritization:
+
+- episodes: P(n) = p_n^alpha / sum_m p_m^alpha, with p_n the mean priority of episode n's pairs (seed 001 eq. 4),
+  kept in a :class:`SumMinTree`;
+- within a sampled episode, a (transition j, hindsight goal i) pair: P'(j, i) = p_ji^alpha' / sum over the
+  episode's candidate pairs (eq. 3), one vectorized draw for the whole batch;
+- IS weight w = (N_e P(n))^-beta * (L P'(j, i))^-beta' divided by the batch maximum (eq. 5), L the number of
+  candidate pairs of the episode, beta and beta' annealed linearly to 1 over the run's gradient steps;
+- new episodes get the largest priority seen; after a gradient step the sampled pairs get p = |delta| + eps and
+  their episodes' priorities are recomputed.
+
+Candidate pairs follow the strategy (goal states indexed as in :mod:`herlab.strategy`, s_0 .. s_L):
+
+- ``future``: goal state i with j+1 <= i <= L, so i = j+1, the transition's own next state, *is* included, as in
+  ``strategy=future``: L(L+1)/2 pairs (1,275 for L = 50; the seed's count without it is L(L-1)/2 = 1,225);
+- ``episode``: every (j, i) with 1 <= i <= L: L^2 pairs;
+- ``final``: one goal per transition (s_L), so a pair is a transition: the pair level ranks the transitions;
+- ``random``: goals come from the whole buffer, so no (j, i) priority can be stored: one priority per transition
+  (its latest TD error) feeds the episode's mean, and within an episode transitions are drawn uniformly.
+
+k: as in the seed's sampler, a fraction 1/(1+k) of the batch keeps the episode's original goal: those samples draw
+the episode by priority and the transition uniformly (their pair term of the IS weight is 1), and their TD errors
+update no pair, since an original-goal transition is no (j, i) pair.
+
+Memory: one float32 priority per candidate pair, so for a 1e6-transition buffer of 50-step episodes with
+``future``, 20,000 episodes x 1,275 pairs x 4 bytes = 102 MB (``episode``: 2,500 pairs, 200 MB).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from herlab.buffer import Draw, GoalBatch, ReplayBuffer
+from herlab.config import BufferConfig
+from herlab.env import GoalTask
+from herlab.per import AnnealedExponent
+from herlab.segment_tree import SumMinTree
+
+
+class PairLayout:
+    """The candidate (transition j, goal state i) pairs of a slot, for episodes of at most ``max_steps``.
+
+    ``goal[p] = -1`` marks a pair whose goal is not fixed by the layout: s_L of the episode for ``final``, a state
+    drawn from the buffer for ``random``.
+    """
+
+    def __init__(self, strategy: str, max_steps: int) -> None:
+        T = max_steps
+        if strategy == "future":
+            j, i = np.triu_indices(T + 1, k=1)  # 0 <= j < i <= T
+        elif strategy == "episode":
+            j, i = np.divmod(np.arange(T * T), T)
+            i = i + 1
+        elif strategy in ("final", "random"):
+            j, i = np.arange(T), np.full(T, -1)
+        else:
+            raise ValueError(f"hgr has no pair layout for strategy {strategy!r}")
+        self.strategy = strategy
+        self.transition = j.astype(np.int64)
+        self.goal = i.astype(np.int64)
+        self.size = len(self.transition)
+
+    def valid(self, length: int) -> np.ndarray:
+        """Which pairs exist in an episode of ``length`` transitions."""
+        return (self.transition < length) & (self.goal <= length)
+
+    @property
+    def ranks_pairs(self) -> bool:
+        """Whether pair priorities rank goals within an episode (not for ``random``: its goals are not stored)."""
+        return self.strategy != "random"
+
+
+class HindsightGoalRankingBuffer(ReplayBuffer):
+    """HGR: episodes in a :class:`SumMinTree` by mean pair priority, pairs within an episode by their priority.
+
+    :param cfg: ``alpha``, ``beta0``, ``alpha_pair``, ``beta0_pair``, ``eps``
+    :param total_batches: gradient steps of the run, over which beta and beta' reach 1
+    """
+
+    def __init__(
+        self,
+        task: GoalTask,
+        capacity: int,
+        strategy: str,
+        relabel_probability: float,
+        rng: np.random.Generator,
+        cfg: BufferConfig,
+        total_batches: int,
+    ) -> None:
+        super().__init__(task, capacity, strategy, relabel_probability, rng)
+        self.layout = PairLayout(strategy, self.max_steps)
+        self.alpha, self.alpha_pair, self.eps = cfg.alpha, cfg.alpha_pair, cfg.eps
+        self.beta = AnnealedExponent(cfg.beta0, total_batches)
+        self.beta_pair = AnnealedExponent(cfg.beta0_pair, total_batches)
+        self.episode_tree = SumMinTree(self.n_slots)
+        self.pair_priority = np.zeros((self.n_slots, self.layout.size), dtype=np.float32)  # 0: no such pair
+        self.n_pairs = np.zeros(self.n_slots, dtype=np.int64)
+        self.max_priority = 1.0
+        self.batches_sampled = 0
+
+    def _on_episode_added(self, slot: int) -> None:
+        # Overwriting a slot resets every pair priority of the episode that was there.
+        valid = self.layout.valid(int(self.lengths[slot]))
+        self.pair_priority[slot] = np.where(valid, self.max_priority, 0.0)
+        self.n_pairs[slot] = int(valid.sum())
+        self.episode_tree.update([slot], [self.max_priority**self.alpha])
+
+    def draw(self, n: int) -> Draw:
+        if self.n_transitions == 0:
+            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+        beta, beta_pair = self.beta(self.batches_sampled), self.beta_pair(self.batches_sampled)
+        self.batches_sampled += 1
+        ep = self.episode_tree.sample(n, self.rng)
+        episode_probability = self.episode_tree[ep] / self.episode_tree.total
+        weight = (self.n_episodes * episode_probability) ** (-beta)  # eq. (5), episode term
+
+        relabeled = self.rng.random(n) < self.relabel_probability
+        pair = np.full(n, -1, dtype=np.int64)
+        lengths = self.lengths[ep]
+        t = (self.rng.random(n) * lengths).astype(np.int64)  # original-goal samples: uniform transition
+        goal_episode, goal_state = ep.copy(), t.copy()
+        if relabeled.any():
+            rows = ep[relabeled]
+            chosen, pair_probability = self._draw_pairs(rows)
+            pair[relabeled] = chosen
+            t[relabeled] = self.layout.transition[chosen]
+            goal_state[relabeled] = np.where(self.layout.goal[chosen] >= 0, self.layout.goal[chosen], lengths[relabeled])
+            if self.strategy_name == "random":
+                goal_episode[relabeled], goal_state[relabeled] = self.strategy(
+                    rows, t[relabeled], self.lengths, self.rng, self.sample_transitions
+                )
+            weight[relabeled] *= (self.n_pairs[rows] * pair_probability) ** (-beta_pair)  # eq. (5), pair term
+        weight = weight / weight.max()
+        return Draw(ep, t, relabeled, goal_episode, goal_state, weight=weight.astype(np.float32), pair=pair)
+
+    def _draw_pairs(self, rows: np.ndarray):
+        """One pair per sampled episode, P'(j, i) ∝ p_ji^alpha' over its candidate pairs (eq. 3), all at once."""
+        priority = self.pair_priority[rows]
+        exists = priority > 0
+        if self.layout.ranks_pairs and self.alpha_pair > 0:
+            mass = np.where(exists, np.power(priority, self.alpha_pair, dtype=np.float32), 0.0)
+        else:
+            mass = exists.astype(np.float32)
+        cumulative = np.cumsum(mass, axis=1, dtype=np.float64)
+        total = cumulative[:, -1]
+        target = self.rng.random(len(rows)) * total
+        chosen = (cumulative <= target[:, None]).sum(axis=1)
+        chosen = np.minimum(chosen, self.layout.size - 1)
+        probability = mass[np.arange(len(rows)), chosen] / total
+        return chosen, probability
+
+    def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
+        has_pair = batch.pair >= 0
+        if not has_pair.any():
+            return
+        rows, pairs = batch.episode[has_pair], batch.pair[has_pair]
+        priority = np.abs(td_error[has_pair]) + self.eps
+        self.max_priority = max(self.max_priority, float(priority.max()))
+        self.pair_priority[rows, pairs] = priority
+        touched = np.unique(rows)
+        episode_priority = self.pair_priority[touched].sum(axis=1, dtype=np.float64) / self.n_pairs[touched]
+        self.episode_tree.update(touched, episode_priority**self.alpha)
+
+    @property
+    def memory_bytes(self) -> int:
+        return super().memory_bytes + self.pair_priority.nbytes

@@ -1,0 +1,80 @@
+"""``buffer=per``: proportional prioritized replay over transitions (Schaul et al. 2015), with HER relabeling.
+
+The HER+PER report (seed 002): transitions are sampled with P(i) = p_i^alpha / sum_k p_k^alpha, p_i = |delta_i| + eps;
+a new transition gets the largest priority seen so far; the IS weight is w_i = (N P(i))^-beta / max_j w_j, where the
+maximum is over the whole buffer (the smallest P, from the min tree); beta goes linearly from beta0 to 1 over the
+run's gradient steps. The sampled transition's goal is then relabeled as in ``her``; the TD error of that relabeled
+transition updates the transition's priority.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from stable_baselines3.common.utils import LinearSchedule
+
+from herlab.buffer import Draw, GoalBatch, ReplayBuffer
+from herlab.config import BufferConfig
+from herlab.env import GoalTask
+from herlab.segment_tree import SumMinTree
+
+
+class AnnealedExponent:
+    """beta(step) linear from beta0 at the first batch to 1 at ``total_steps`` batches, then 1."""
+
+    def __init__(self, beta0: float, total_steps: int) -> None:
+        self.schedule = LinearSchedule(beta0, 1.0, end_fraction=1.0)  # SB3's: takes progress_remaining, 1 -> 0
+        self.total_steps = max(1, total_steps)
+
+    def __call__(self, step: int) -> float:
+        return float(self.schedule(max(0.0, 1.0 - step / self.total_steps)))
+
+
+class PrioritizedReplayBuffer(ReplayBuffer):
+    """PER over transitions (slot, t), leaf ``slot * max_steps + t`` of one :class:`SumMinTree`.
+
+    :param cfg: ``alpha``, ``beta0``, ``eps``
+    :param total_batches: gradient steps of the run, over which beta reaches 1
+    """
+
+    def __init__(
+        self,
+        task: GoalTask,
+        capacity: int,
+        strategy: str,
+        relabel_probability: float,
+        rng: np.random.Generator,
+        cfg: BufferConfig,
+        total_batches: int,
+    ) -> None:
+        super().__init__(task, capacity, strategy, relabel_probability, rng)
+        self.alpha, self.eps = cfg.alpha, cfg.eps
+        self.beta = AnnealedExponent(cfg.beta0, total_batches)
+        self.tree = SumMinTree(self.n_slots * self.max_steps)
+        self.max_priority = 1.0  # largest p = |delta| + eps seen, given to new transitions
+        self.batches_sampled = 0
+
+    def _on_episode_added(self, slot: int) -> None:
+        # The slot's old transitions are gone: its leaves get max priority for the new steps, 0 past its end.
+        first = slot * self.max_steps
+        leaves = np.arange(first, first + self.max_steps)
+        values = np.where(np.arange(self.max_steps) < self.lengths[slot], self.max_priority**self.alpha, 0.0)
+        self.tree.update(leaves, values)
+
+    def draw(self, n: int) -> Draw:
+        if self.n_transitions == 0:
+            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+        leaf = self.tree.sample(n, self.rng)
+        ep, t = np.divmod(leaf, self.max_steps)
+        beta = self.beta(self.batches_sampled)
+        self.batches_sampled += 1
+        probability = self.tree[leaf] / self.tree.total
+        smallest = self.tree.min / self.tree.total
+        # w_i = (N P(i))^-beta / max_j (N P(j))^-beta = (P(i) / P_min)^-beta
+        weight = (probability / smallest) ** (-beta)
+        relabeled, goal_episode, goal_state = self.relabel(ep, t)
+        return Draw(ep, t, relabeled, goal_episode, goal_state, weight=weight.astype(np.float32))
+
+    def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
+        priority = np.abs(td_error).astype(np.float64) + self.eps
+        self.max_priority = max(self.max_priority, float(priority.max()))
+        self.tree.update(batch.episode * self.max_steps + batch.t, priority**self.alpha)
