@@ -95,7 +95,13 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         self.beta = AnnealedExponent(cfg.beta0, total_batches)
         self.beta_pair = AnnealedExponent(cfg.beta0_pair, total_batches)
         self.episode_tree = SumMinTree(self.n_slots)
-        self.pair_priority = np.zeros((self.n_slots, self.layout.size), dtype=np.float32)  # 0: no such pair
+        # Pairs are drawn with mass p^alpha'. Storing the mass itself (not p) spares a power over every candidate
+        # pair of every sampled episode; p is recovered for the few pairs an update touches. With alpha' = 0 (or
+        # strategy=random) the draw within an episode is uniform and p itself is stored.
+        self.uniform_pairs = not (self.layout.ranks_pairs and self.alpha_pair > 0)
+        self.stored_exponent = 1.0 if self.uniform_pairs else self.alpha_pair
+        self.pair_mass = np.zeros((self.n_slots, self.layout.size), dtype=np.float32)  # 0: no such pair
+        self.priority_sum = np.zeros(self.n_slots, dtype=np.float64)  # sum of p over each episode's pairs
         self.n_pairs = np.zeros(self.n_slots, dtype=np.int64)
         self.max_priority = 1.0
         self.batches_sampled = 0
@@ -103,9 +109,15 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
     def _on_episode_added(self, slot: int) -> None:
         # Overwriting a slot resets every pair priority of the episode that was there.
         valid = self.layout.valid(int(self.lengths[slot]))
-        self.pair_priority[slot] = np.where(valid, self.max_priority, 0.0)
+        self.pair_mass[slot] = np.where(valid, self.max_priority**self.stored_exponent, 0.0)
         self.n_pairs[slot] = int(valid.sum())
+        self.priority_sum[slot] = self.max_priority * self.n_pairs[slot]
         self.episode_tree.update([slot], [self.max_priority**self.alpha])
+
+    @property
+    def pair_priority(self) -> np.ndarray:
+        """p of every pair slot (0 where no pair exists): a full copy, for inspection."""
+        return self.pair_mass.astype(np.float64) ** (1.0 / self.stored_exponent)
 
     def draw(self, n: int) -> Draw:
         if self.n_transitions == 0:
@@ -136,19 +148,21 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         return Draw(ep, t, relabeled, goal_episode, goal_state, weight=weight.astype(np.float32), pair=pair)
 
     def _draw_pairs(self, rows: np.ndarray):
-        """One pair per sampled episode, P'(j, i) ∝ p_ji^alpha' over its candidate pairs (eq. 3), all at once."""
-        priority = self.pair_priority[rows]
-        exists = priority > 0
-        if self.layout.ranks_pairs and self.alpha_pair > 0:
-            mass = np.where(exists, np.power(priority, self.alpha_pair, dtype=np.float32), 0.0)
-        else:
-            mass = exists.astype(np.float32)
-        cumulative = np.cumsum(mass, axis=1, dtype=np.float64)
-        total = cumulative[:, -1]
-        target = self.rng.random(len(rows)) * total
-        chosen = (cumulative <= target[:, None]).sum(axis=1)
-        chosen = np.minimum(chosen, self.layout.size - 1)
-        probability = mass[np.arange(len(rows)), chosen] / total
+        """One pair per sampled episode, P'(j, i) ∝ p_ji^alpha' over its candidate pairs (eq. 3), all at once:
+        one cumulative sum over the sampled rows laid end to end, one searchsorted for every sample."""
+        mass = self.pair_mass[rows]
+        if self.uniform_pairs:
+            mass = (mass > 0).astype(np.float32)
+        flat = np.cumsum(mass, axis=None, dtype=np.float64)
+        row_end = flat[self.layout.size - 1 :: self.layout.size]
+        row_start = np.concatenate([[0.0], row_end[:-1]])
+        row_total = row_end - row_start
+        target = row_start + self.rng.random(len(rows)) * row_total
+        position = np.searchsorted(flat, target, side="right")
+        # Keep each draw inside its own row, and off empty pairs when rounding lands on a boundary.
+        position = np.clip(position, np.arange(len(rows)) * self.layout.size, np.arange(1, len(rows) + 1) * self.layout.size - 1)
+        chosen = position % self.layout.size
+        probability = mass[np.arange(len(rows)), chosen] / row_total
         return chosen, probability
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
@@ -156,13 +170,20 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         if not has_pair.any():
             return
         rows, pairs = batch.episode[has_pair], batch.pair[has_pair]
-        priority = np.abs(td_error[has_pair]) + self.eps
+        priority = np.abs(td_error[has_pair]).astype(np.float64) + self.eps
+        # A pair drawn twice keeps its last error, as a sequential update would.
+        flat = rows * self.layout.size + pairs
+        _, last = np.unique(flat[::-1], return_index=True)
+        keep = len(flat) - 1 - last
+        rows, pairs, priority = rows[keep], pairs[keep], priority[keep]
+        old = self.pair_mass[rows, pairs].astype(np.float64) ** (1.0 / self.stored_exponent)
+        self.pair_mass[rows, pairs] = priority**self.stored_exponent
+        np.add.at(self.priority_sum, rows, priority - old)
         self.max_priority = max(self.max_priority, float(priority.max()))
-        self.pair_priority[rows, pairs] = priority
         touched = np.unique(rows)
-        episode_priority = self.pair_priority[touched].sum(axis=1, dtype=np.float64) / self.n_pairs[touched]
+        episode_priority = np.maximum(self.priority_sum[touched], 0.0) / self.n_pairs[touched]
         self.episode_tree.update(touched, episode_priority**self.alpha)
 
     @property
     def memory_bytes(self) -> int:
-        return super().memory_bytes + self.pair_priority.nbytes
+        return super().memory_bytes + self.pair_mass.nbytes

@@ -23,8 +23,8 @@ def filled(name: str, k: int, strategy: str = "future", task=None, episodes=4):
     return buffer
 
 
-def test_registry_has_uniform_and_her():
-    assert set(BUFFERS) >= {"uniform", "her"}
+def test_registry_has_every_buffer():
+    assert set(BUFFERS) == {"uniform", "her", "per", "hgr"}
 
 
 @pytest.mark.parametrize("k", [0, 1, 4, 8])

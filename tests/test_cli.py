@@ -33,3 +33,12 @@ def test_sweep_writes_one_folder_per_run(tmp_path):
         assert info["status"] == "completed"
         assert len(pd.read_csv(folder / "metrics.csv")) == 2
         assert (folder / ".hydra" / "config.yaml").exists()
+
+
+def test_prioritized_sweep_from_the_design_card(tmp_path):
+    sweep = tmp_path / "sweep"
+    result = run_cli(["-m", "budget=tiny", "buffer=per,hgr", "strategy=final,future", f"hydra.sweep.dir={sweep}"],
+                     cwd=tmp_path, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
+    assert len(infos) == 4 and all(info["status"] == "completed" for info in infos)

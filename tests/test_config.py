@@ -18,7 +18,7 @@ def test_every_group_has_options():
     for group in GROUPS:
         assert group_options(group), f"conf/{group} has no options"
     assert group_options("algo") == ["ddpg", "dqn", "td3"]
-    assert group_options("buffer") == ["her", "uniform"]
+    assert group_options("buffer") == ["her", "hgr", "per", "uniform"]
     assert group_options("strategy") == ["episode", "final", "future", "random"]
     assert group_options("noise") == ["gaussian", "none", "ou"]
     assert group_options("budget") == ["default", "paper", "tiny"]

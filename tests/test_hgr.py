@@ -101,7 +101,7 @@ def test_original_goal_samples_have_no_pair_and_update_nothing():
     kept = ~batch.relabeled
     assert abs(kept.mean() - 0.5) < 0.08  # 1/(1+k) keep their goal
     assert (batch.pair[kept] == -1).all() and (batch.pair[~kept] >= 0).all()
-    before = buffer.pair_priority.copy()
+    before = buffer.pair_priority
     batch.pair[:] = -1
     buffer.update_priorities(batch, np.full(512, 9.0))
     np.testing.assert_array_equal(buffer.pair_priority, before)
