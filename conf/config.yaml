@@ -13,17 +13,21 @@ defaults:
 k: 4
 seed: 0
 seeding: shared
-torch_threads: 1
+torch_threads: null  # 1 per run, or cores / jobs with hydra/launcher=joblib
+checkpoint: true
 progress: true
 
 hydra:
+  callbacks:
+    sweep_summary:
+      _target_: herlab.callbacks.SweepSummary
   job:
     config:
       override_dirname:
         kv_sep: "="
         item_sep: ","
         # the seed is appended by herlab_run_name, so it is always in the folder name
-        exclude_keys: [seed]
+        exclude_keys: [seed, sweep]
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}/${herlab_run_name:${hydra.job.override_dirname},${seed}}
   sweep:

@@ -1,26 +1,43 @@
-"""``python -m herlab``: train one run, or a sweep with ``-m``.
+"""``python -m herlab``: train one run, or a sweep with ``-m`` or a preset (``+sweep=NAME``).
 
     python -m herlab                                   # DDPG + HER (future, k=4) on FetchReach, seed 0
     python -m herlab -m buffer=uniform,her seed=0,1    # one run folder per combination
+    python -m herlab +sweep=hgr budget=tiny            # a preset from sweeps/
 """
 
 from __future__ import annotations
 
+import logging
+import os
 import sys
 from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from herlab.config import ConfigError, register, to_config
+from herlab.config import Config, ConfigError, register, to_config
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 if not (CONF_DIR / "config.yaml").exists():
-    raise SystemExit(
-        f"herlab: no config at {CONF_DIR}; install herlab from its repository with `pip install -e .`"
-    )
+    raise SystemExit(f"herlab: no config at {CONF_DIR}; install herlab from its repository with `pip install -e .`")
 register()
+log = logging.getLogger("herlab")
+
+
+def resolve_torch_threads(config: Config) -> None:
+    """``torch_threads=null``: 1 per run, or the cores shared out among the joblib launcher's parallel jobs."""
+    if config.torch_threads is not None:
+        return
+    launcher = HydraConfig.get().launcher
+    cores = os.cpu_count() or 1
+    if "joblib" in str(launcher.get("_target_", "")).lower():
+        n_jobs = launcher.get("n_jobs") or -1
+        jobs = cores if n_jobs < 0 else n_jobs
+        config.torch_threads = max(1, cores // max(1, jobs))
+    else:
+        config.torch_threads = 1
 
 
 @hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
@@ -32,8 +49,21 @@ def main(cfg: DictConfig) -> float:
         raise SystemExit(2) from None
     from herlab.trainer import train  # after validation: a bad config fails fast, before torch loads
 
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    result = train(config, run_dir)
+    resolve_torch_threads(config)
+    hydra_cfg = HydraConfig.get()
+    run_dir = Path(hydra_cfg.runtime.output_dir)
+    try:
+        result = train(config, run_dir)
+    except Exception as err:
+        if hydra_cfg.mode != RunMode.MULTIRUN:
+            raise
+        # In a sweep one failed run must not stop the others: it is marked failed in its run.json, and the sweep
+        # summary at the end lists it and makes the command exit non-zero.
+        log.error("run failed: %s: %s (%s)", type(err).__name__, err, run_dir)
+        print(f"herlab: run failed: {type(err).__name__}: {err} ({run_dir})", file=sys.stderr)
+        return float("nan")
+    if result.skipped:
+        print(f"already completed with this config, skipped: {run_dir}")
     print(f"final success rate: {result.final_success_rate:.3f}")
     print(f"run folder: {run_dir}")
     return result.final_success_rate

@@ -69,7 +69,12 @@ class ObsGoalNormalizer:
         return np.concatenate([self.obs(np.clip(observation, -c, c)), self.goal(np.clip(goal, -c, c))], axis=-1)
 
     def state_dict(self) -> dict:
-        return {name: vars(n.stats).copy() for name, n in (("obs", self.obs), ("goal", self.goal))}
+        return {name: dict(vars(n.stats)) for name, n in (("obs", self.obs), ("goal", self.goal))}
+
+    def load_state_dict(self, state: dict) -> None:
+        for name, normalizer in (("obs", self.obs), ("goal", self.goal)):
+            for key, value in state[name].items():
+                setattr(normalizer.stats, key, value)
 
 
 @dataclass
@@ -283,6 +288,29 @@ class GoalAgent:
     @property
     def n_updates(self) -> int:
         return int(self.model._n_updates)
+
+    def _optimizers(self) -> Dict[str, th.optim.Optimizer]:
+        policy = self.model.policy
+        holders = {"policy": policy, "actor": getattr(policy, "actor", None), "critic": getattr(policy, "critic", None)}
+        return {name: m.optimizer for name, m in holders.items() if m is not None and hasattr(m, "optimizer")}
+
+    def state_dict(self) -> dict:
+        """Networks (online and target), optimizers, update count, normalizer and exploration noise state."""
+        return {
+            "policy": self.model.policy.state_dict(),
+            "optimizers": {name: opt.state_dict() for name, opt in self._optimizers().items()},
+            "n_updates": self.model._n_updates,
+            "normalizer": self.normalizer.state_dict(),
+            "noise": self.exploration.noise,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.model.policy.load_state_dict(state["policy"])
+        for name, optimizer in self._optimizers().items():
+            optimizer.load_state_dict(state["optimizers"][name])
+        self.model._n_updates = state["n_updates"]
+        self.normalizer.load_state_dict(state["normalizer"])
+        self.exploration.noise = state["noise"]
 
 
 def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, exploration: Exploration, seed: int) -> GoalAgent:

@@ -14,6 +14,7 @@ Every buffer answers the same two calls, so the trainer never asks which buffer 
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from typing import Callable, Dict, Optional
 
@@ -194,6 +195,25 @@ class ReplayBuffer:
     @property
     def memory_bytes(self) -> int:
         return sum(a.nbytes for a in (self.observation, self.achieved_goal, self.desired_goal, self.action))
+
+    # Arrays with one row per episode slot, saved up to the last slot in use; prioritized buffers add theirs.
+    slot_arrays = ("observation", "achieved_goal", "desired_goal", "action", "lengths")
+    # Other state (counters, trees) saved whole.
+    state_fields = ("next_slot", "n_episodes", "n_transitions")
+
+    def state_dict(self) -> dict:
+        """Everything needed to continue sampling exactly where this buffer is (the shared RNG is saved apart)."""
+        used = self.n_episodes
+        state = {name: getattr(self, name)[:used].copy() for name in self.slot_arrays}
+        state.update({name: copy.deepcopy(getattr(self, name)) for name in self.state_fields})
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        used = state["n_episodes"]
+        for name in self.slot_arrays:
+            getattr(self, name)[:used] = state[name]
+        for name in self.state_fields:
+            setattr(self, name, copy.deepcopy(state[name]))
 
 
 def relabel_probability(k: int) -> float:

@@ -123,8 +123,9 @@ class Config:
     k: int = 4  # relabeled goals per real one: relabel probability 1 - 1/(1+k)
     seed: int = 0
     seeding: Seeding = Seeding.shared
-    torch_threads: int = 1
+    torch_threads: Optional[int] = None  # None: 1, or cores / parallel jobs under the joblib launcher
     progress: bool = True  # tqdm progress bar
+    checkpoint: bool = True  # write checkpoint.pt after every epoch, so a rerun continues an interrupted run
 
 
 def run_name(override_dirname: str, seed: int) -> str:
@@ -180,7 +181,9 @@ def validate(cfg: Config) -> None:
     )
     _require(cfg.noise.name in noise.NOISES, "noise.name", cfg.noise.name, f"one of {sorted(noise.NOISES)}")
     _require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
-    _require(cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads, "an integer >= 1")
+    _require(
+        cfg.torch_threads is None or cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads, "an integer >= 1 or null"
+    )
     _require(0.0 <= cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma, "a float in [0, 1)")
     _require(0.0 <= cfg.algo.polyak <= 1.0, "algo.polyak", cfg.algo.polyak, "a float in [0, 1]")
     _require(cfg.algo.learning_rate > 0, "algo.learning_rate", cfg.algo.learning_rate, "a float > 0")

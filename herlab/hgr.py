@@ -106,6 +106,9 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         self.max_priority = 1.0
         self.batches_sampled = 0
 
+    slot_arrays = ReplayBuffer.slot_arrays + ("pair_mass", "priority_sum", "n_pairs")
+    state_fields = ReplayBuffer.state_fields + ("episode_tree", "max_priority", "batches_sampled")
+
     def _on_episode_added(self, slot: int) -> None:
         # Overwriting a slot resets every pair priority of the episode that was there.
         valid = self.layout.valid(int(self.lengths[slot]))

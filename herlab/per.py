@@ -53,6 +53,8 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         self.max_priority = 1.0  # largest p = |delta| + eps seen, given to new transitions
         self.batches_sampled = 0
 
+    state_fields = ReplayBuffer.state_fields + ("tree", "max_priority", "batches_sampled")
+
     def _on_episode_added(self, slot: int) -> None:
         # The slot's old transitions are gone: its leaves get max priority for the new steps, 0 past its end.
         first = slot * self.max_steps

@@ -5,6 +5,8 @@ final success rate, package versions, error). Hydra writes the resolved config t
 from __future__ import annotations
 
 import csv
+import dataclasses
+import hashlib
 import json
 import os
 import traceback
@@ -26,6 +28,21 @@ METRICS_COLUMNS = (
     "wall_s",
 )
 VERSIONED_PACKAGES = ("herlab", "torch", "stable-baselines3", "gymnasium", "gymnasium-robotics", "mujoco", "hydra-core")
+
+
+class RunFolderMismatch(RuntimeError):
+    """The folder already holds a run of another config."""
+
+
+# Keys that change how a run is shown or scheduled, never its results.
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint")
+
+
+def config_hash(cfg) -> str:
+    """A digest of everything in the config that can change a run's results."""
+    values = {k: v for k, v in dataclasses.asdict(cfg).items() if k not in NON_RESULT_KEYS}
+    text = json.dumps(values, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def package_versions() -> dict:
@@ -51,7 +68,11 @@ class RunFolder:
         self.info_path = self.path / "run.json"
         self.info: dict = {}
 
-    def start(self, cfg) -> None:
+    def read_info(self) -> Optional[dict]:
+        return read_info(self.path)
+
+    def start(self, cfg, digest: str) -> None:
+        """A new run: a metrics.csv with only its header, run.json ``running``."""
         self.path.mkdir(parents=True, exist_ok=True)
         with open(self.metrics_path, "w", newline="") as f:
             csv.writer(f).writerow(METRICS_COLUMNS)
@@ -60,12 +81,36 @@ class RunFolder:
             "final_success_rate": None,
             "epochs_completed": 0,
             "seed": cfg.seed,
+            "torch_threads": cfg.torch_threads,
+            "config_hash": digest,
             "started": _now(),
             "finished": None,
+            "resumed": [],
             "versions": package_versions(),
             "error": None,
         }
         self._write_info()
+
+    def resume(self, cfg, digest: str, rows: int) -> None:
+        """Continue a run from a checkpoint after ``rows`` epochs: metrics.csv is cut back to exactly those rows,
+        which drops a row written after the checkpoint and any half-written line."""
+        with open(self.metrics_path, newline="") as f:
+            lines = f.read().splitlines(keepends=True)
+        if len(lines) < rows + 1:
+            raise RuntimeError(f"{self.metrics_path} has {len(lines) - 1} rows, its checkpoint {rows}: cannot resume")
+        tmp = self.metrics_path.with_suffix(".csv.tmp")
+        tmp.write_text("".join(lines[: rows + 1]))
+        os.replace(tmp, self.metrics_path)
+        self.info = read_info(self.path) or {}
+        self.info.update(status="running", epochs_completed=rows, config_hash=digest, error=None, finished=None)
+        self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows})
+        self.info["versions"] = package_versions()
+        self._write_info()
+
+    def last_success_rate(self) -> float:
+        with open(self.metrics_path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        return float(rows[-1]["success_rate"]) if rows else float("nan")
 
     def append_metrics(self, **row) -> None:
         missing = set(METRICS_COLUMNS) - set(row)

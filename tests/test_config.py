@@ -21,7 +21,7 @@ def test_every_group_has_options():
     assert group_options("buffer") == ["her", "hgr", "per", "uniform"]
     assert group_options("strategy") == ["episode", "final", "future", "random"]
     assert group_options("noise") == ["gaussian", "none", "ou"]
-    assert group_options("budget") == ["default", "paper", "tiny"]
+    assert group_options("budget") == ["bitflip", "default", "hgr", "paper", "tiny"]
     assert len(group_options("env")) == 9
 
 

@@ -1,0 +1,18 @@
+# @package _global_
+# Question: how many relabeled goals per real one? k in {1, 2, 4, 8, 16} with future (relabel probability k/(1+k)).
+# Source: the HER lecture (seed 000), the HER paper's k ablation, on Push.
+# Run: python -m herlab +sweep=k
+defaults:
+  - override /budget: paper
+
+hydra:
+  mode: MULTIRUN
+  sweep:
+    dir: multirun/k/${now:%Y-%m-%d_%H-%M-%S}
+  sweeper:
+    params:
+      env: fetch_push
+      buffer: her
+      strategy: future
+      k: 1,2,4,8,16
+      seed: 0,1,2

@@ -1,0 +1,18 @@
+# @package _global_
+# Question: Gaussian or Ornstein-Uhlenbeck exploration noise, with DDPG or TD3?
+# Source: the HER+PER report (seed 002), which tried both noise processes with DDPG+HER on Slide.
+# Run: python -m herlab +sweep=noise_algo
+defaults:
+  - override /budget: paper
+
+hydra:
+  mode: MULTIRUN
+  sweep:
+    dir: multirun/noise_algo/${now:%Y-%m-%d_%H-%M-%S}
+  sweeper:
+    params:
+      env: fetch_slide
+      buffer: her
+      noise: gaussian,ou
+      algo: ddpg,td3
+      seed: 0,1,2

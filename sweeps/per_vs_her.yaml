@@ -1,0 +1,18 @@
+# @package _global_
+# Question: does prioritized replay help HER on Slide and PickAndPlace, and does seeding env/numpy/torch with one
+# seed or with independent seeds change the result?
+# Source: the HER+PER report (seed 002), Table 1 and section 5.3 (200 epochs there; paper budget here).
+# Run: python -m herlab +sweep=per_vs_her
+defaults:
+  - override /budget: paper
+
+hydra:
+  mode: MULTIRUN
+  sweep:
+    dir: multirun/per_vs_her/${now:%Y-%m-%d_%H-%M-%S}
+  sweeper:
+    params:
+      env: fetch_slide,fetch_pick_and_place
+      buffer: her,per
+      seeding: shared,independent
+      seed: 0,1,2

@@ -1,0 +1,16 @@
+# @package _global_
+# Question: does a shaped (dense) reward help, with or without HER? The HER paper found shaping hurt on Fetch.
+# Source: the HER lecture (seed 000), "Reward shaping performance" (Figure 5), on Push.
+# Run: python -m herlab +sweep=shaped
+defaults:
+  - override /budget: paper
+
+hydra:
+  mode: MULTIRUN
+  sweep:
+    dir: multirun/shaped/${now:%Y-%m-%d_%H-%M-%S}
+  sweeper:
+    params:
+      env: fetch_push,fetch_push_dense
+      buffer: uniform,her
+      seed: 0,1,2

@@ -1,0 +1,17 @@
+# @package _global_
+# Question: which goal strategy works best: final, future, episode or random?
+# Source: the HER lecture (seed 000), "Choosing different goals" (the HER paper's strategy comparison), on Push.
+# Run: python -m herlab +sweep=strategies
+defaults:
+  - override /budget: paper
+
+hydra:
+  mode: MULTIRUN
+  sweep:
+    dir: multirun/strategies/${now:%Y-%m-%d_%H-%M-%S}
+  sweeper:
+    params:
+      env: fetch_push
+      buffer: her
+      strategy: final,future,episode,random
+      seed: 0,1,2

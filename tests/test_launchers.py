@@ -1,0 +1,37 @@
+"""Launchers beyond one process: joblib (torch threads = cores / jobs) and submitit (through submitit_local)."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+from conftest import run_cli
+
+
+@pytest.mark.parametrize("n_jobs", [1, 2])
+def test_joblib_shares_the_cores_among_jobs(tmp_path, n_jobs):
+    sweep = tmp_path / "sweep"
+    result = run_cli(["-m", "budget=tiny", "buffer=uniform,her", "hydra/launcher=joblib",
+                      f"hydra.launcher.n_jobs={n_jobs}", f"hydra.sweep.dir={sweep}"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
+    assert len(infos) == 2 and all(i["status"] == "completed" for i in infos)
+    assert {i["torch_threads"] for i in infos} == {max(1, (os.cpu_count() or 1) // n_jobs)}
+
+
+def test_basic_launcher_uses_one_thread_and_explicit_threads_win(tmp_path):
+    result = run_cli(["-m", "budget=tiny", "torch_threads=1,2", f"hydra.sweep.dir={tmp_path}/s"], cwd=tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    threads = sorted(json.loads(p.read_text())["torch_threads"] for p in (tmp_path / "s").rglob("run.json"))
+    assert threads == [1, 2]
+
+
+def test_submitit_local(tmp_path):
+    sweep = tmp_path / "sweep"
+    result = run_cli(["-m", "budget=tiny", "buffer=her,hgr", "hydra/launcher=submitit_local",
+                      f"hydra.sweep.dir={sweep}"], cwd=tmp_path, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
+    assert len(infos) == 2 and all(i["status"] == "completed" for i in infos)
