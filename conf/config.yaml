@@ -15,6 +15,8 @@ seed: 0
 seeding: shared
 torch_threads: null  # 1 per run, or cores / jobs with hydra/launcher=joblib
 checkpoint: true
+n_envs: 1
+vector_env: sync
 progress: true
 
 hydra:

@@ -151,6 +151,9 @@ class GoalConditionedTrain:
             q_means.append(current_q[0].mean().item())
 
             if self._n_updates % self.policy_delay == 0:
+                # The actor's gradient flows through the critic, but the critic's own weights need none: freezing
+                # them spares the weight-gradient matmuls of that backward pass.
+                self.critic.requires_grad_(False)
                 policy_action = self.actor(data.observation)
                 # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
                 actor_loss = -self.critic.q1_forward(data.observation, policy_action).mean()
@@ -158,6 +161,7 @@ class GoalConditionedTrain:
                 self.actor.optimizer.zero_grad()
                 actor_loss.backward()
                 self.actor.optimizer.step()
+                self.critic.requires_grad_(True)
                 actor_losses.append(actor_loss.item())
         return TrainStats(
             critic_loss=float(np.mean(critic_losses)) if critic_losses else float("nan"),
@@ -271,10 +275,11 @@ class GoalAgent:
         self.task = task
 
     def act(self, observation: np.ndarray, goal: np.ndarray, explore: bool) -> np.ndarray:
-        """The env action for one state; with ``explore`` the behaviour policy's, else the greedy policy's."""
-        x = th.from_numpy(self.normalizer(observation[None], goal[None]))
+        """Env actions for a batch of states (one per env); with ``explore`` the behaviour policy's, else the
+        greedy policy's. One forward pass for the whole batch."""
+        x = th.from_numpy(self.normalizer(observation, goal))
         with th.no_grad():
-            action = self.model.policy_action(x)[0]
+            action = self.model.policy_action(x)
         if explore:
             action = self.exploration(action)
         return action
@@ -324,7 +329,8 @@ def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, explorati
         buffer_size=1,  # unused: herlab's buffer replaces SB3's
         tau=1.0 - cfg.polyak,
         gamma=cfg.gamma,
-        policy_kwargs=dict(net_arch=list(cfg.net_arch)),
+        # Adam's fused kernel updates all of a network's tensors in one call instead of a Python loop over them.
+        policy_kwargs=dict(net_arch=list(cfg.net_arch), optimizer_kwargs=dict(fused=True)),
         seed=seed,
         device="cpu",
         _init_setup_model=False,

@@ -126,6 +126,8 @@ class Config:
     torch_threads: Optional[int] = None  # None: 1, or cores / parallel jobs under the joblib launcher
     progress: bool = True  # tqdm progress bar
     checkpoint: bool = True  # write checkpoint.pt after every epoch, so a rerun continues an interrupted run
+    n_envs: int = 1  # envs stepped together to collect a cycle's episodes (one batched policy forward per step)
+    vector_env: str = "sync"  # sync: envs in this process; async: one subprocess per env
 
 
 def run_name(override_dirname: str, seed: int) -> str:
@@ -202,6 +204,14 @@ def validate(cfg: Config) -> None:
         value = getattr(cfg.buffer, key)
         _require(0.0 <= value <= 1.0, f"buffer.{key}", value, "a float in [0, 1]")
     _require(cfg.buffer.eps > 0, "buffer.eps", cfg.buffer.eps, "a float > 0")
+    _require(cfg.n_envs >= 1, "n_envs", cfg.n_envs, "an integer >= 1")
+    _require(
+        cfg.budget.episodes_per_cycle % cfg.n_envs == 0,
+        "n_envs",
+        cfg.n_envs,
+        f"a divisor of budget.episodes_per_cycle={cfg.budget.episodes_per_cycle} (a cycle collects whole rounds)",
+    )
+    _require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
     _require(cfg.buffer.size >= 1, "buffer.size", cfg.buffer.size, "an integer >= 1 (transitions)")
     for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes"):
         value = getattr(cfg.budget, key)

@@ -175,9 +175,3 @@ def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
         terminates_on_success=False,
         sparse=cfg.sparse,
     )
-
-
-def reset_seeded(env: gym.Env, seed: Optional[int]) -> None:
-    """Seed an env's own RNGs once; later resets without a seed continue from there."""
-    env.reset(seed=seed)
-    env.action_space.seed(seed)

@@ -35,7 +35,7 @@ class RunFolderMismatch(RuntimeError):
 
 
 # Keys that change how a run is shown or scheduled, never its results.
-NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint")
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env")
 
 
 def config_hash(cfg) -> str:

@@ -27,7 +27,7 @@ from tqdm import tqdm
 from herlab.algo import ALGOS, GoalAgent, TrainStats, build_agent
 from herlab.buffer import Episode, build_buffer
 from herlab.config import Config, Seeding
-from herlab.env import GoalTask, make_task, reset_seeded
+from herlab.env import GoalTask, make_task
 from herlab.noise import Exploration
 from herlab.run_folder import RunFolder, RunFolderMismatch, config_hash
 
@@ -50,50 +50,83 @@ def derive_seeds(seed: int, seeding: Seeding) -> Seeds:
     return Seeds(env_seed, numpy_seed, torch_seed)
 
 
-def rollout(env: gym.Env, agent: GoalAgent, task: GoalTask, explore: bool) -> Episode:
-    """Run one episode to its end (termination or the time limit)."""
-    obs, _ = env.reset()
-    agent.exploration.reset()
-    observations = [obs["observation"]]
-    achieved = [obs["achieved_goal"]]
-    desired, actions = [], []
-    success = False
-    for _ in range(task.max_steps):
-        goal = np.asarray(obs["desired_goal"], dtype=np.float32)
-        action = agent.act(np.asarray(obs["observation"], dtype=np.float32), goal, explore)
-        obs, _, terminated, truncated, info = env.step(action)
-        observations.append(obs["observation"])
-        achieved.append(obs["achieved_goal"])
-        desired.append(goal)
-        actions.append(action)
-        success = bool(info.get("is_success", False))
-        if terminated or truncated:
-            break
-    return Episode(
-        observation=np.asarray(observations, dtype=np.float32),
-        achieved_goal=np.asarray(achieved, dtype=np.float32),
-        desired_goal=np.asarray(desired, dtype=np.float32),
-        action=np.asarray(actions, dtype=np.float32).reshape(len(actions), -1),
-        success=success,
-    )
+class RngStateWrapper(gym.Wrapper):
+    """Lets a vector env (in-process or in subprocesses) report and restore the RNG states its envs draw episodes
+    from: the env's own generator and those of the spaces it samples (bit flipping draws from a space)."""
+
+    def __init__(self, env: gym.Env, index: int) -> None:
+        super().__init__(env)
+        self.index = index
+
+    def _generators(self) -> list:
+        unwrapped = self.env.unwrapped
+        spaces = [v for v in vars(unwrapped).values() if isinstance(v, gym.spaces.Space)]
+        return [unwrapped.np_random] + [space.np_random for space in spaces]
+
+    def rng_state(self) -> list:
+        return [g.bit_generator.state for g in self._generators()]
+
+    def set_rng_state(self, states_of_all_envs: list) -> None:
+        for generator, state in zip(self._generators(), states_of_all_envs[self.index]):
+            generator.bit_generator.state = state
 
 
-def env_rng_state(env: gym.Env) -> list:
-    """The RNG states an env draws its episodes from: its own and those of the spaces it samples."""
-    unwrapped = env.unwrapped
-    generators = [unwrapped.np_random] + [
-        space.np_random for space in vars(unwrapped).values() if isinstance(space, gym.spaces.Space)
-    ]
-    return [g.bit_generator.state for g in generators]
+def make_vector_env(task: GoalTask, n_envs: int, kind: str, seed: int) -> gym.vector.VectorEnv:
+    """``n_envs`` copies of the task stepped together, in this process (``sync``) or in subprocesses (``async``).
+    Autoreset is off: :func:`collect_episodes` resets envs itself, so every episode starts at a cycle boundary."""
+    factories = [lambda i=i: RngStateWrapper(task.make(), i) for i in range(n_envs)]
+    vector_class = gym.vector.AsyncVectorEnv if kind == "async" else gym.vector.SyncVectorEnv
+    venv = vector_class(factories, autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+    venv.reset(seed=[seed + i for i in range(n_envs)])
+    venv.action_space.seed(seed)
+    return venv
 
 
-def set_env_rng_state(env: gym.Env, states: list) -> None:
-    unwrapped = env.unwrapped
-    generators = [unwrapped.np_random] + [
-        space.np_random for space in vars(unwrapped).values() if isinstance(space, gym.spaces.Space)
-    ]
-    for generator, state in zip(generators, states):
-        generator.bit_generator.state = state
+def collect_episodes(venv: gym.vector.VectorEnv, agent: GoalAgent, task: GoalTask, n_episodes: int, explore: bool):
+    """``n_episodes`` whole episodes, ``venv.num_envs`` at a time with one batched policy forward per step.
+
+    Each env's episode is recorded until it ends (termination or the time limit); an env that ends while others
+    still run is reset and stepped on unrecorded, so that the vector env can keep stepping all of them.
+    """
+    n_envs = venv.num_envs
+    episodes: List[Episode] = []
+    while len(episodes) < n_episodes:
+        wanted = min(n_envs, n_episodes - len(episodes))
+        obs, _ = venv.reset()
+        agent.exploration.reset()
+        recording = np.arange(n_envs) < wanted
+        observations = [[o] for o in obs["observation"]]
+        achieved = [[a] for a in obs["achieved_goal"]]
+        desired, actions = [[] for _ in range(n_envs)], [[] for _ in range(n_envs)]
+        success = np.zeros(n_envs, dtype=bool)
+        for _ in range(task.max_steps):
+            goal = np.asarray(obs["desired_goal"], dtype=np.float32)
+            action = agent.act(np.asarray(obs["observation"], dtype=np.float32), goal, explore)
+            obs, _, terminated, truncated, info = venv.step(action)
+            ended = np.logical_or(terminated, truncated)
+            for i in np.flatnonzero(recording):
+                observations[i].append(obs["observation"][i])
+                achieved[i].append(obs["achieved_goal"][i])
+                desired[i].append(goal[i])
+                actions[i].append(action[i])
+                if ended[i]:
+                    success[i] = bool(info["is_success"][i])
+            recording &= ~ended
+            if not recording.any():
+                break
+            if ended.any():
+                obs, _ = venv.reset(options={"reset_mask": ended})
+        for i in range(wanted):
+            episodes.append(
+                Episode(
+                    observation=np.asarray(observations[i], dtype=np.float32),
+                    achieved_goal=np.asarray(achieved[i], dtype=np.float32),
+                    desired_goal=np.asarray(desired[i], dtype=np.float32),
+                    action=np.asarray(actions[i], dtype=np.float32).reshape(len(actions[i]), -1),
+                    success=bool(success[i]),
+                )
+            )
+    return episodes
 
 
 class NonFiniteLossError(FloatingPointError):
@@ -129,12 +162,11 @@ class Trainer:
         total_batches = budget.epochs * budget.cycles * budget.batches_per_cycle
         self.buffer = build_buffer(cfg.buffer, self.task, cfg.strategy.name, cfg.k, self.rng, total_batches)
         action_dim = int(self.task.action_space.n) if discrete else self.task.action_dim
-        exploration = Exploration(cfg.noise, action_dim, discrete, self.rng)
+        exploration = Exploration(cfg.noise, action_dim, discrete, self.rng, n_envs=cfg.n_envs)
         self.agent = build_agent(cfg.algo, self.task, self.buffer, exploration, seed=seeds.torch)
         np.random.seed(seeds.numpy % 2**32)  # SB3's noise processes draw from numpy's global RNG
-        self.train_env, self.eval_env = self.task.make(), self.task.make()
-        reset_seeded(self.train_env, seeds.env)
-        reset_seeded(self.eval_env, seeds.env + EVAL_SEED_OFFSET)
+        self.train_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, seeds.env)
+        self.eval_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, seeds.env + EVAL_SEED_OFFSET)
         self.epoch = 0  # epochs completed
         self.env_steps = 0
         self.wall_s = 0.0  # training time of earlier sessions of this run
@@ -146,8 +178,7 @@ class Trainer:
         train_successes: List[bool] = []
         stats: List[TrainStats] = []
         for cycle in range(budget.cycles):
-            for _ in range(budget.episodes_per_cycle):
-                episode = rollout(self.train_env, self.agent, self.task, explore=True)
+            for episode in collect_episodes(self.train_env, self.agent, self.task, budget.episodes_per_cycle, True):
                 self.buffer.add_episode(episode)
                 self.agent.normalizer.update(episode)
                 self.env_steps += episode.length
@@ -159,7 +190,7 @@ class Trainer:
                 self.agent.update_targets()
             if bar is not None:
                 bar.update(1)
-        evals = [rollout(self.eval_env, self.agent, self.task, explore=False).success for _ in range(budget.eval_episodes)]
+        evals = [e.success for e in collect_episodes(self.eval_env, self.agent, self.task, budget.eval_episodes, False)]
         self.wall_s += time.perf_counter() - start
         actor_losses = [s.actor_loss for s in stats if s.actor_loss is not None]
         row = dict(
@@ -187,8 +218,8 @@ class Trainer:
             "rng": self.rng.bit_generator.state,
             "numpy_global_rng": np.random.get_state(),
             "torch_rng": th.get_rng_state(),
-            "train_env_rng": env_rng_state(self.train_env),
-            "eval_env_rng": env_rng_state(self.eval_env),
+            "train_env_rng": list(self.train_env.call("rng_state")),
+            "eval_env_rng": list(self.eval_env.call("rng_state")),
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -198,8 +229,8 @@ class Trainer:
         self.rng.bit_generator.state = state["rng"]
         np.random.set_state(state["numpy_global_rng"])
         th.set_rng_state(state["torch_rng"])
-        set_env_rng_state(self.train_env, state["train_env_rng"])
-        set_env_rng_state(self.eval_env, state["eval_env_rng"])
+        self.train_env.call("set_rng_state", state["train_env_rng"])
+        self.eval_env.call("set_rng_state", state["eval_env_rng"])
 
     def save_checkpoint(self, path: Path, config_digest: str) -> None:
         tmp = path.with_suffix(".tmp")

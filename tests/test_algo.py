@@ -139,9 +139,11 @@ def test_normalizer_matches_running_mean_std_and_clips():
     np.testing.assert_allclose(raw(data[:3]), data[:3].astype(np.float32))
 
 
-def test_greedy_action_is_deterministic_and_in_bounds():
+def test_greedy_actions_are_deterministic_batched_and_in_bounds():
     agent, _ = agent_for("td3")
-    obs, goal = np.array([1.0, 0.0], np.float32), np.array([3.0], np.float32)
+    obs, goal = np.array([[1.0, 0.0], [2.0, 1.0], [1.0, 0.0]], np.float32), np.array([[3.0], [0.0], [3.0]], np.float32)
     a1, a2 = agent.act(obs, goal, explore=False), agent.act(obs, goal, explore=False)
     np.testing.assert_array_equal(a1, a2)
-    assert a1.shape == (1,) and np.abs(a1).max() <= 1.0
+    assert a1.shape == (3, 1) and np.abs(a1).max() <= 1.0
+    np.testing.assert_array_equal(a1[0], a1[2])  # same state and goal, same action
+    np.testing.assert_allclose(agent.act(obs[1:2], goal[1:2], explore=False), a1[1:2], rtol=1e-6)

@@ -15,7 +15,7 @@ def explore(name: str, random_eps: float, n: int = 5000, action=None, discrete=F
                               np.random.default_rng(0))
     exploration.reset()
     action = np.zeros(dim, np.float32) if action is None else action
-    return np.array([exploration(action.copy()) for _ in range(n)])
+    return np.array([exploration(np.asarray(action)[None].copy())[0] for _ in range(n)])
 
 
 def test_registry():
@@ -54,8 +54,19 @@ def test_epsilon_greedy_for_discrete_actions():
 def test_reset_restarts_the_process(name):
     exploration = Exploration(NoiseConfig(name=name, random_eps=0.0), 2, False, np.random.default_rng(0))
     np.random.seed(1)
-    first = [exploration(np.zeros(2, np.float32)) for _ in range(3)]
+    first = [exploration(np.zeros((1, 2), np.float32)) for _ in range(3)]
     exploration.reset()
     np.random.seed(1)
-    again = [exploration(np.zeros(2, np.float32)) for _ in range(3)]
+    again = [exploration(np.zeros((1, 2), np.float32)) for _ in range(3)]
     np.testing.assert_array_equal(first, again)
+
+
+def test_each_env_gets_its_own_noise_and_random_draws():
+    np.random.seed(0)
+    exploration = Exploration(NoiseConfig(name="ou", random_eps=0.3), 3, False, np.random.default_rng(0), n_envs=4)
+    exploration.reset()
+    actions = np.array([exploration(np.zeros((4, 3), np.float32)) for _ in range(2000)])  # (steps, envs, dim)
+    assert actions.shape == (2000, 4, 3)
+    assert abs(np.corrcoef(actions[:, 0, 0], actions[:, 1, 0])[0, 1]) < 0.1  # independent processes per env
+    random = (np.abs(actions) > 0).all(axis=2) & (np.abs(actions - np.roll(actions, 1, axis=0)) > 0.3).all(axis=2)
+    assert random.mean() > 0.1

@@ -44,7 +44,8 @@ def test_sigkilled_run_resumes_to_the_same_metrics(tmp_path, variant):
     process.send_signal(signal.SIGKILL)
     process.wait()
     info = json.loads((killed / "run.json").read_text())
-    assert info["status"] == "running" and 3 <= info["epochs_completed"] < 8
+    # killed after the third row was written, maybe before run.json and the checkpoint caught up with it
+    assert info["status"] == "running" and 2 <= info["epochs_completed"] < 8
     assert (killed / CHECKPOINT).exists()
 
     resumed = run_cli(args + [f"hydra.run.dir={killed}"], cwd=tmp_path)

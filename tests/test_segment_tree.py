@@ -10,9 +10,9 @@ from scipy import stats
 
 from herlab.segment_tree import SumMinTree
 
-updates = st.lists(
-    st.tuples(st.integers(0, 36), st.floats(0.0, 100.0, allow_nan=False)), min_size=1, max_size=60
-)
+# Priorities are 0 (an empty leaf) or at least eps^alpha (1e-6^0.6 > 1e-4) in herlab; denormal floats are not.
+priority = st.one_of(st.just(0.0), st.floats(1e-6, 100.0))
+updates = st.lists(st.tuples(st.integers(0, 36), priority), min_size=1, max_size=60)
 
 
 @settings(max_examples=200, deadline=None)
