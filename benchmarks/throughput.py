@@ -82,7 +82,8 @@ def sb3_steps_per_s(algo: str, epochs: int, cycles: int) -> float:
     env, eval_env = gym.make(ENV_ID), gym.make(ENV_ID)
     learner = {"ddpg": DDPG, "td3": TD3}[algo]
     model = learner(
-        "MultiInputPolicy", env, learning_rate=1e-3, buffer_size=1_000_000, learning_starts=100, batch_size=256,
+        # learning_starts=0: SB3 trains after the first 2 episodes, as herlab does after its first cycle.
+        "MultiInputPolicy", env, learning_rate=1e-3, buffer_size=1_000_000, learning_starts=0, batch_size=256,
         tau=0.05, gamma=0.98, train_freq=(2, "episode"), gradient_steps=40,
         action_noise=NormalActionNoise(np.zeros(4), 0.2 * np.ones(4)), replay_buffer_class=HerReplayBuffer,
         replay_buffer_kwargs=dict(n_sampled_goal=4, goal_selection_strategy="future"),
@@ -196,11 +197,16 @@ def matmul_flops_per_s() -> float:
     return 2 * 256 * 256 * 256 / best
 
 
+JOBLIB_RUN = ["budget=tiny", "budget.epochs=20", "budget.batches_per_cycle=40", "budget.batch_size=256"]
+
+
 def joblib_speedup() -> dict:
+    """4 runs of the tiny schedule with full-size batches, one after another in one process (the basic launcher:
+    herlab and torch import once) vs the joblib launcher with 2 jobs (each worker imports them again)."""
     walls = {}
     for label, launcher in (("sequential", []), ("joblib, 2 jobs", ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"])):
         with tempfile.TemporaryDirectory() as folder:
-            command = [sys.executable, "-m", "herlab", "-m", "budget=tiny", "budget.epochs=6", "seed=0,1,2,3",
+            command = [sys.executable, "-m", "herlab", "-m", *JOBLIB_RUN, "seed=0,1,2,3",
                        "progress=false", f"hydra.sweep.dir={folder}", *launcher]
             start = time.perf_counter()
             subprocess.run(command, cwd=REPO, check=True, capture_output=True)
@@ -209,7 +215,7 @@ def joblib_speedup() -> dict:
 
 
 PEAK_MEMORY_CHILD = """
-import resource, sys, json
+import sys, json
 import numpy as np
 sys.path.insert(0, {repo!r})
 from benchmarks.throughput import herlab_config
@@ -223,7 +229,9 @@ episode = Episode(rng.normal(size=(51, 25)).astype(np.float32), rng.normal(size=
 for _ in range(trainer.buffer.n_slots):
     trainer.buffer.add_episode(episode)
 trainer.run_epoch()
-print(json.dumps(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024))
+# VmHWM: this process's own peak resident memory (ru_maxrss would include the parent's, inherited at fork).
+peak_kb = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmHWM"))
+print(json.dumps(peak_kb / 1024))
 """
 
 
@@ -248,12 +256,17 @@ def main() -> None:
         "sb3 ddpg+her": lambda: sb3_steps_per_s("ddpg", epochs, cycles),
         "herlab td3+her": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["algo=td3"]),
         "sb3 td3+her": lambda: sb3_steps_per_s("td3", epochs, cycles),
+        "herlab ddpg+her, algo.precision=bfloat16": lambda: herlab_steps_per_s(
+            schedule(epochs, cycles) + ["algo.precision=bfloat16"]
+        ),
         "herlab ddpg+per": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["buffer=per"]),
         "herlab ddpg+hgr": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["buffer=hgr"]),
     }
     for n_envs in (1, 2, 4):
-        runs[f"herlab ddpg+her, n_envs={n_envs}, 4 episodes/cycle"] = (
-            lambda n=n_envs: herlab_steps_per_s(schedule(epochs, cycles, episodes=4) + [f"n_envs={n}"])
+        runs[f"herlab ddpg+her, n_envs={n_envs} (subprocesses), 4 episodes/cycle"] = (
+            lambda n=n_envs: herlab_steps_per_s(
+                schedule(epochs, cycles, episodes=4) + [f"n_envs={n}", f"vector_env={'async' if n > 1 else 'sync'}"]
+            )
         )
     rates = {name: [] for name in runs}
     for r in range(rounds):
@@ -279,16 +292,16 @@ def main() -> None:
         print(f"| {label} | {costs[name]:.2f} | {costs[name] / costs['herlab']:.2f}x |")
 
     walls = joblib_speedup()
-    print("\n## 4 tiny runs (6 epochs each)\n")
+    print(f"\n## 4 runs of `{' '.join(JOBLIB_RUN)}`\n")
     print("| launcher | wall s | speedup |")
     print("| --- | ---: | ---: |")
     for name, wall in walls.items():
         print(f"| {name} | {wall:.1f} | {walls['sequential'] / wall:.2f}x |")
 
-    print("\n## peak memory of a run with a full 1e6-transition buffer (FetchPush)\n")
+    print("\n## peak memory of a process holding a full 1e6-transition buffer (FetchPush) and training from it\n")
     print("| buffer | peak RSS MB |")
     print("| --- | ---: |")
-    for buffer in ("her", "per", "hgr"):
+    for buffer in ("uniform", "her", "per", "hgr"):
         print(f"| {buffer} | {peak_memory_mb(buffer):,.0f} |")
 
     print(f"\nherlab/sb3 env-steps ratio: {median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}")

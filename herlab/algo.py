@@ -110,6 +110,12 @@ def to_tensors(batch: GoalBatch, normalize: ObsGoalNormalizer) -> LearnerBatch:
     )
 
 
+def matmul_precision(precision: str):
+    """``float32``: plain fp32. ``bfloat16``: autocast the networks' matmuls to bfloat16 (weights, optimizer state
+    and losses stay fp32); on CPUs with AMX this makes the matmuls several times faster."""
+    return th.autocast("cpu", dtype=th.bfloat16, enabled=precision == "bfloat16")
+
+
 class GoalConditionedTrain:
     """``train()`` shared by DDPG and TD3 (SB3's DDPG is a TD3 with one critic, no smoothing, no delay)."""
 
@@ -117,6 +123,7 @@ class GoalConditionedTrain:
     normalizer: ObsGoalNormalizer
     action_l2: float
     target_bounds: Optional[tuple]
+    precision: str
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
         self.policy.set_training_mode(True)
@@ -125,19 +132,20 @@ class GoalConditionedTrain:
             self._n_updates += 1
             batch = self.replay_buffer.sample(batch_size)
             data = to_tensors(batch, self.normalizer)
-            with th.no_grad():
-                next_action = self.actor_target(data.next_observation)
+            with th.no_grad(), matmul_precision(self.precision):
+                next_action = self.actor_target(data.next_observation).float()
                 if self.target_policy_noise > 0:  # TD3's target policy smoothing
                     smoothing = th.randn_like(next_action) * self.target_policy_noise
                     smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
                     next_action = (next_action + smoothing).clamp(-1.0, 1.0)
-                next_q = th.cat(self.critic_target(data.next_observation, next_action), dim=1)
+                next_q = th.cat(self.critic_target(data.next_observation, next_action), dim=1).float()
                 next_q = next_q.min(dim=1, keepdim=True).values  # one critic (DDPG) or clipped double Q (TD3)
                 # Seed 001 eq. (1): y = r + gamma * Q'(s', mu'(s')), cut at terminal transitions.
                 target_q = data.reward + (1.0 - data.done) * self.gamma * next_q
                 if self.target_bounds is not None:
                     target_q = target_q.clamp(*self.target_bounds)
-            current_q = self.critic(data.observation, data.action)
+            with matmul_precision(self.precision):
+                current_q = [q.float() for q in self.critic(data.observation, data.action)]
             td_errors = [q - target_q for q in current_q]
             # IS-weighted squared TD error, summed over the critics (weights are ones without prioritization).
             critic_loss = sum((data.weight * delta.pow(2)).mean() for delta in td_errors)
@@ -154,10 +162,11 @@ class GoalConditionedTrain:
                 # The actor's gradient flows through the critic, but the critic's own weights need none: freezing
                 # them spares the weight-gradient matmuls of that backward pass.
                 self.critic.requires_grad_(False)
-                policy_action = self.actor(data.observation)
-                # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
-                actor_loss = -self.critic.q1_forward(data.observation, policy_action).mean()
-                actor_loss = actor_loss + self.action_l2 * policy_action.pow(2).mean()
+                with matmul_precision(self.precision):
+                    policy_action = self.actor(data.observation)
+                    # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
+                    actor_loss = -self.critic.q1_forward(data.observation, policy_action).float().mean()
+                actor_loss = actor_loss + self.action_l2 * policy_action.float().pow(2).mean()
                 self.actor.optimizer.zero_grad()
                 actor_loss.backward()
                 self.actor.optimizer.step()
@@ -191,6 +200,7 @@ class HerlabDQN(DQN):
     replay_buffer: ReplayBuffer
     normalizer: ObsGoalNormalizer
     target_bounds: Optional[tuple]
+    precision: str
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
         self.policy.set_training_mode(True)
@@ -199,12 +209,13 @@ class HerlabDQN(DQN):
             self._n_updates += 1
             batch = self.replay_buffer.sample(batch_size)
             data = to_tensors(batch, self.normalizer)
-            with th.no_grad():
-                next_q = self.q_net_target(data.next_observation).max(dim=1, keepdim=True).values
+            with th.no_grad(), matmul_precision(self.precision):
+                next_q = self.q_net_target(data.next_observation).float().max(dim=1, keepdim=True).values
                 target_q = data.reward + (1.0 - data.done) * self.gamma * next_q
                 if self.target_bounds is not None:
                     target_q = target_q.clamp(*self.target_bounds)
-            current_q = self.q_net(data.observation).gather(1, data.action.long())
+            with matmul_precision(self.precision):
+                current_q = self.q_net(data.observation).float().gather(1, data.action.long())
             delta = current_q - target_q
             loss = (data.weight * delta.pow(2)).mean()
             self.policy.optimizer.zero_grad()
@@ -344,5 +355,6 @@ def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, explorati
     normalizer = ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
     model.normalizer = normalizer
     model.action_l2 = cfg.action_l2
+    model.precision = cfg.precision
     model.target_bounds = (-1.0 / (1.0 - cfg.gamma), 0.0) if (cfg.clip_target and task.sparse) else None
     return GoalAgent(model, normalizer, exploration, task)

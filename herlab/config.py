@@ -48,6 +48,7 @@ class AlgoConfig:
     target_policy_noise: float = 0.0  # td3: std of the target policy smoothing noise
     target_noise_clip: float = 0.0  # td3: clip of that noise
     max_grad_norm: float = 10.0  # dqn: gradient norm clip
+    precision: str = "float32"  # float32 | bfloat16 (autocast matmuls in the train step; fast on AMX CPUs)
 
 
 @dataclass
@@ -189,6 +190,8 @@ def validate(cfg: Config) -> None:
     _require(0.0 <= cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma, "a float in [0, 1)")
     _require(0.0 <= cfg.algo.polyak <= 1.0, "algo.polyak", cfg.algo.polyak, "a float in [0, 1]")
     _require(cfg.algo.learning_rate > 0, "algo.learning_rate", cfg.algo.learning_rate, "a float > 0")
+    _require(cfg.algo.precision in ("float32", "bfloat16"), "algo.precision", cfg.algo.precision,
+             "'float32' or 'bfloat16'")
     _require(cfg.algo.policy_delay >= 1, "algo.policy_delay", cfg.algo.policy_delay, "an integer >= 1")
     _require(
         len(cfg.algo.net_arch) >= 1 and all(n >= 1 for n in cfg.algo.net_arch),

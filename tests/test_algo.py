@@ -147,3 +147,15 @@ def test_greedy_actions_are_deterministic_batched_and_in_bounds():
     assert a1.shape == (3, 1) and np.abs(a1).max() <= 1.0
     np.testing.assert_array_equal(a1[0], a1[2])  # same state and goal, same action
     np.testing.assert_allclose(agent.act(obs[1:2], goal[1:2], explore=False), a1[1:2], rtol=1e-6)
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+def test_bfloat16_train_step_matches_float32_closely(algo):
+    losses = {}
+    for precision in ("float32", "bfloat16"):
+        agent, buffer = agent_for(algo, precision=precision)
+        stats = agent.train(n_batches=1, batch_size=64)
+        losses[precision] = stats.critic_loss
+        assert np.isfinite(stats.critic_loss) and all(p.dtype == th.float32 for p in agent.model.policy.parameters())
+    # same seed, same batch, same weights: only the matmul precision differs
+    assert losses["bfloat16"] == pytest.approx(losses["float32"], rel=0.05)
