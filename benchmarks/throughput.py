@@ -281,7 +281,9 @@ def main() -> None:
     print("| --- | ---: | ---: |")
     for name, value in median.items():
         base = median["sb3 td3+her"] if "td3" in name else median["sb3 ddpg+her"]
-        print(f"| {name} | {value:.1f} | {value / base:.2f}x |")
+        # n_envs rows collect 4 episodes per cycle (half the updates per env step): no like-for-like SB3 run
+        ratio = "—" if "n_envs" in name else f"{value / base:.2f}x"
+        print(f"| {name} | {value:.1f} | {ratio} |")
 
     costs = update_costs(200 if not args.quick else 50)
     print("\n## one DDPG gradient update, batch 256, 3x256 nets, 1 torch thread\n")

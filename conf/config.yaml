@@ -24,6 +24,7 @@ hydra:
     sweep_summary:
       _target_: herlab.callbacks.SweepSummary
   job:
+    name: herlab  # the job log is herlab.log
     config:
       override_dirname:
         kv_sep: "="
