@@ -11,7 +11,7 @@ import contextlib
 import io
 
 from dataclasses import dataclass
-from typing import Callable, Optional
+from typing import Callable
 
 import gymnasium as gym
 import numpy as np

@@ -33,9 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from herlab.buffer import Draw, GoalBatch, ReplayBuffer
-from herlab.config import BufferConfig
-from herlab.env import GoalTask
-from herlab.per import AnnealedExponent
+from herlab.per import AnnealedExponent, PrioritizedBuffer
 from herlab.segment_tree import SumMinTree
 
 
@@ -72,28 +70,20 @@ class PairLayout:
         return self.strategy != "random"
 
 
-class HindsightGoalRankingBuffer(ReplayBuffer):
+class HindsightGoalRankingBuffer(PrioritizedBuffer):
     """HGR: episodes in a :class:`SumMinTree` by mean pair priority, pairs within an episode by their priority.
 
-    :param cfg: ``alpha``, ``beta0``, ``alpha_pair``, ``beta0_pair``, ``eps``
-    :param total_batches: gradient steps of the run, over which beta and beta' reach 1
+    Takes :class:`PrioritizedBuffer`'s arguments; ``cfg`` also gives ``alpha_pair`` and ``beta0_pair``.
     """
 
-    def __init__(
-        self,
-        task: GoalTask,
-        capacity: int,
-        strategy: str,
-        relabel_probability: float,
-        rng: np.random.Generator,
-        cfg: BufferConfig,
-        total_batches: int,
-    ) -> None:
-        super().__init__(task, capacity, strategy, relabel_probability, rng)
-        self.layout = PairLayout(strategy, self.max_steps)
-        self.alpha, self.alpha_pair, self.eps = cfg.alpha, cfg.alpha_pair, cfg.eps
-        self.beta = AnnealedExponent(cfg.beta0, total_batches)
-        self.beta_pair = AnnealedExponent(cfg.beta0_pair, total_batches)
+    slot_arrays = ReplayBuffer.slot_arrays + ("pair_mass", "priority_sum", "n_pairs")
+    state_fields = PrioritizedBuffer.state_fields + ("episode_tree",)
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.layout = PairLayout(self.strategy_name, self.max_steps)
+        self.alpha_pair = self.cfg.alpha_pair
+        self.beta_pair = AnnealedExponent(self.cfg.beta0_pair, self.total_batches)
         self.episode_tree = SumMinTree(self.n_slots)
         # Pairs are drawn with mass p^alpha'. Storing the mass itself (not p) spares a power over every candidate
         # pair of every sampled episode; p is recovered for the few pairs an update touches. With alpha' = 0 (or
@@ -103,11 +93,6 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         self.pair_mass = np.zeros((self.n_slots, self.layout.size), dtype=np.float32)  # 0: no such pair
         self.priority_sum = np.zeros(self.n_slots, dtype=np.float64)  # sum of p over each episode's pairs
         self.n_pairs = np.zeros(self.n_slots, dtype=np.int64)
-        self.max_priority = 1.0
-        self.batches_sampled = 0
-
-    slot_arrays = ReplayBuffer.slot_arrays + ("pair_mass", "priority_sum", "n_pairs")
-    state_fields = ReplayBuffer.state_fields + ("episode_tree", "max_priority", "batches_sampled")
 
     def _on_episode_added(self, slot: int) -> None:
         # Overwriting a slot resets every pair priority of the episode that was there.
@@ -123,10 +108,8 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         return self.pair_mass.astype(np.float64) ** (1.0 / self.stored_exponent)
 
     def draw(self, n: int) -> Draw:
-        if self.n_transitions == 0:
-            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
-        beta, beta_pair = self.beta(self.batches_sampled), self.beta_pair(self.batches_sampled)
-        self.batches_sampled += 1
+        batch_index = self.start_batch()
+        beta, beta_pair = self.beta(batch_index), self.beta_pair(batch_index)
         ep = self.episode_tree.sample(n, self.rng)
         episode_probability = self.episode_tree[ep] / self.episode_tree.total
         weight = (self.n_episodes * episode_probability) ** (-beta)  # eq. (5), episode term
@@ -173,7 +156,7 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         if not has_pair.any():
             return
         rows, pairs = batch.episode[has_pair], batch.pair[has_pair]
-        priority = np.abs(td_error[has_pair]).astype(np.float64) + self.eps
+        priority = self.priorities(td_error[has_pair])
         # A pair drawn twice keeps its last error, as a sequential update would.
         flat = rows * self.layout.size + pairs
         _, last = np.unique(flat[::-1], return_index=True)
@@ -182,7 +165,6 @@ class HindsightGoalRankingBuffer(ReplayBuffer):
         old = self.pair_mass[rows, pairs].astype(np.float64) ** (1.0 / self.stored_exponent)
         self.pair_mass[rows, pairs] = priority**self.stored_exponent
         np.add.at(self.priority_sum, rows, priority - old)
-        self.max_priority = max(self.max_priority, float(priority.max()))
         touched = np.unique(rows)
         episode_priority = np.maximum(self.priority_sum[touched], 0.0) / self.n_pairs[touched]
         self.episode_tree.update(touched, episode_priority**self.alpha)

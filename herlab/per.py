@@ -29,12 +29,15 @@ class AnnealedExponent:
         return float(self.schedule(max(0.0, 1.0 - step / self.total_steps)))
 
 
-class PrioritizedReplayBuffer(ReplayBuffer):
-    """PER over transitions (slot, t), leaf ``slot * max_steps + t`` of one :class:`SumMinTree`.
+class PrioritizedBuffer(ReplayBuffer):
+    """What PER and HGR share: alpha and eps, beta annealed over the run's batches, the largest priority seen
+    (given to new data) and the count of batches sampled.
 
-    :param cfg: ``alpha``, ``beta0``, ``eps``
+    :param cfg: ``alpha``, ``beta0``, ``eps`` (and HGR's pair values)
     :param total_batches: gradient steps of the run, over which beta reaches 1
     """
+
+    state_fields = ReplayBuffer.state_fields + ("max_priority", "batches_sampled")
 
     def __init__(
         self,
@@ -47,13 +50,34 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         total_batches: int,
     ) -> None:
         super().__init__(task, capacity, strategy, relabel_probability, rng)
+        self.cfg, self.total_batches = cfg, total_batches
         self.alpha, self.eps = cfg.alpha, cfg.eps
         self.beta = AnnealedExponent(cfg.beta0, total_batches)
-        self.tree = SumMinTree(self.n_slots * self.max_steps)
-        self.max_priority = 1.0  # largest p = |delta| + eps seen, given to new transitions
+        self.max_priority = 1.0  # largest p = |delta| + eps seen
         self.batches_sampled = 0
 
-    state_fields = ReplayBuffer.state_fields + ("tree", "max_priority", "batches_sampled")
+    def start_batch(self) -> int:
+        """Count a batch; returns its index for the beta schedules. Refuses an empty buffer."""
+        if self.n_transitions == 0:
+            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+        self.batches_sampled += 1
+        return self.batches_sampled - 1
+
+    def priorities(self, td_error: np.ndarray) -> np.ndarray:
+        """p = |delta| + eps, remembering the largest."""
+        priority = np.abs(td_error).astype(np.float64) + self.eps
+        self.max_priority = max(self.max_priority, float(priority.max()))
+        return priority
+
+
+class PrioritizedReplayBuffer(PrioritizedBuffer):
+    """PER over transitions (slot, t), leaf ``slot * max_steps + t`` of one :class:`SumMinTree`."""
+
+    state_fields = PrioritizedBuffer.state_fields + ("tree",)
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.tree = SumMinTree(self.n_slots * self.max_steps)
 
     def _on_episode_added(self, slot: int) -> None:
         # The slot's old transitions are gone: its leaves get max priority for the new steps, 0 past its end.
@@ -63,12 +87,9 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         self.tree.update(leaves, values)
 
     def draw(self, n: int) -> Draw:
-        if self.n_transitions == 0:
-            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+        beta = self.beta(self.start_batch())
         leaf = self.tree.sample(n, self.rng)
         ep, t = np.divmod(leaf, self.max_steps)
-        beta = self.beta(self.batches_sampled)
-        self.batches_sampled += 1
         probability = self.tree[leaf] / self.tree.total
         smallest = self.tree.min / self.tree.total
         # w_i = (N P(i))^-beta / max_j (N P(j))^-beta = (P(i) / P_min)^-beta
@@ -77,6 +98,4 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         return Draw(ep, t, relabeled, goal_episode, goal_state, weight=weight.astype(np.float32))
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
-        priority = np.abs(td_error).astype(np.float64) + self.eps
-        self.max_priority = max(self.max_priority, float(priority.max()))
-        self.tree.update(batch.episode * self.max_steps + batch.t, priority**self.alpha)
+        self.tree.update(batch.episode * self.max_steps + batch.t, self.priorities(td_error) ** self.alpha)
