@@ -17,10 +17,17 @@ X_LABELS = {"env_steps": "environment steps", "epoch": "epoch"}
 BAND_LABELS = {"iqr": "median, 25–75% band", "ci": "mean, 95% bootstrap CI"}
 
 
-def variant_colours(variants: Sequence[str]) -> Dict[str, tuple]:
-    """A fixed colour per variant, by its sorted position, so every figure of a report agrees."""
-    palette = plt.get_cmap("tab10").colors + plt.get_cmap("Dark2").colors
-    return {v: palette[i % len(palette)] for i, v in enumerate(sorted(set(variants)))}
+LINE_STYLES = ("-", "--", ":", "-.")
+
+
+def variant_styles(variants: Sequence[str]) -> Dict[str, dict]:
+    """A fixed colour (and, past 10 variants, line style) per variant, by its sorted position, so every figure of a
+    report agrees: 10 distinct colours x 4 line styles."""
+    palette = plt.get_cmap("tab10").colors
+    return {
+        v: {"color": palette[i % len(palette)], "linestyle": LINE_STYLES[(i // len(palette)) % len(LINE_STYLES)]}
+        for i, v in enumerate(sorted(set(variants)))
+    }
 
 
 def centre_and_band(success: np.ndarray, band: str):
@@ -31,34 +38,40 @@ def centre_and_band(success: np.ndarray, band: str):
 
 
 def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str) -> List[Path]:
-    """Write ``out_stem``.png and .pdf; returns their paths."""
+    """Write ``out_stem``.png and .pdf; returns their paths. The legend has a row of the figure to itself, sized
+    to the number of variants, so it never covers a panel."""
     envs = sorted({env for env, _ in curves})
-    colours = variant_colours([v for _, v in curves])
+    styles = variant_styles([v for _, v in curves])
     n_cols = min(3, len(envs))
     n_rows = int(np.ceil(len(envs) / n_cols))
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=(4.6 * n_cols, 3.6 * n_rows), squeeze=False)
-    for ax, env in zip(axes.flat, envs):
+    legend_cols = 1 if len(styles) <= 4 else 2 if len(styles) <= 12 else 3
+    legend_rows = int(np.ceil(len(styles) / legend_cols))
+    width = max(4.6 * n_cols, 4.2 * legend_cols)
+    legend_height = 0.3 + 0.24 * legend_rows
+    fig = plt.figure(figsize=(width, 3.6 * n_rows + legend_height + 0.5))
+    grid = fig.add_gridspec(n_rows + 1, n_cols, height_ratios=[3.6] * n_rows + [legend_height])
+    for index, env in enumerate(envs):
+        ax = fig.add_subplot(grid[index // n_cols, index % n_cols])
         for (curve_env, variant), curve in sorted(curves.items()):
             if curve_env != env:
                 continue
             centre, low, high = centre_and_band(curve["success"], band)
-            n_seeds = curve["success"].shape[0]
-            ax.plot(curve["x"], centre, color=colours[variant], lw=2, label=variant, marker="o" if len(centre) < 3 else None)
-            if n_seeds > 1:
-                ax.fill_between(curve["x"], low, high, color=colours[variant], alpha=0.2, lw=0)
+            style = styles[variant]
+            ax.plot(curve["x"], centre, lw=2, label=variant, marker="o" if len(centre) < 3 else None, **style)
+            if curve["success"].shape[0] > 1:
+                ax.fill_between(curve["x"], low, high, color=style["color"], alpha=0.2, lw=0)
         ax.set_title(env)
         ax.set_xlabel(X_LABELS[x])
         ax.set_ylabel("test success rate")
         ax.set_ylim(-0.03, 1.03)
         ax.grid(alpha=0.3)
-    for ax in list(axes.flat)[len(envs):]:
-        ax.set_visible(False)
-    handles = {v: plt.Line2D([], [], color=c, lw=2) for v, c in colours.items()}
-    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=min(3, len(handles)), frameon=False,
-               bbox_to_anchor=(0.5, 0.0))
+    legend_ax = fig.add_subplot(grid[n_rows, :])
+    legend_ax.axis("off")
+    handles = [plt.Line2D([], [], lw=2, **style) for style in styles.values()]
+    legend_ax.legend(handles, list(styles), loc="upper center", ncol=legend_cols, frameon=False,
+                     fontsize="small" if len(styles) > 12 else "medium")
     fig.suptitle(f"Learning curves ({BAND_LABELS[band]} over seeds)")
-    legend_rows = int(np.ceil(len(handles) / 3))
-    fig.tight_layout(rect=(0, 0.06 + 0.045 * legend_rows, 1, 0.97))
+    fig.tight_layout()
     paths = [out_stem.with_suffix(".png"), out_stem.with_suffix(".pdf")]
     for path in paths:
         fig.savefig(path, dpi=150)
