@@ -146,3 +146,19 @@ def test_tiny_real_sweep_end_to_end(tmp_path):
     results = pd.read_csv(sweep / "report" / "results.csv")
     assert sorted(results.variant) == ["buffer=her", "buffer=uniform"] and (results.seeds == 2).all()
     assert (sweep / "report" / "learning_curves.pdf").exists()
+
+
+def test_many_variants_get_a_taller_legend_row_not_an_overlap(tmp_path):
+    from matplotlib.image import imread
+
+    from analysis.figures import plot_learning_curves, variant_styles
+
+    def curves(n):
+        return {("fetch_push", f"k={i}"): {"x": np.arange(1, 4) * 1000.0, "success": np.full((2, 3), i / n)}
+                for i in range(n)}
+
+    few = plot_learning_curves(curves(2), tmp_path / "few", "env_steps", "iqr")[0]
+    many = plot_learning_curves(curves(30), tmp_path / "many", "env_steps", "iqr")[0]
+    assert imread(many).shape[0] > imread(few).shape[0] + 200  # the legend's row grows with the variants
+    styles = variant_styles([f"k={i}" for i in range(30)])
+    assert len({(s["color"], s["linestyle"]) for s in styles.values()}) == 30  # all told apart
