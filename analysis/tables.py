@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import itertools
-from typing import Dict, List, Sequence
+from typing import Dict
 
 import numpy as np
 import pandas as pd
@@ -124,7 +124,3 @@ def to_latex(frame: pd.DataFrame) -> str:
     lines += [" & ".join(escape(str(v)) for v in row) + r" \\" for row in frame.itertuples(index=False)]
     lines += [r"\bottomrule", r"\end{tabular}"]
     return "\n".join(lines) + "\n"
-
-
-def variant_order(variants: Sequence[str]) -> List[str]:
-    return sorted(set(variants))

@@ -141,10 +141,13 @@ class ReplayBuffer:
 
     # -- sampling ----------------------------------------------------------------------------------------------
 
-    def sample_transitions(self, n: int):
-        """``n`` transitions drawn uniformly from all stored ones: (episode slot, step) arrays."""
+    def require_transitions(self) -> None:
         if self.n_transitions == 0:
             raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+
+    def sample_transitions(self, n: int):
+        """``n`` transitions drawn uniformly from all stored ones: (episode slot, step) arrays."""
+        self.require_transitions()
         flat = self.rng.integers(0, self.n_transitions, size=n)
         ends = np.cumsum(self.lengths)  # empty slots have length 0 and are never drawn
         ep = np.searchsorted(ends, flat, side="right")

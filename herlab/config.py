@@ -221,7 +221,7 @@ def validate(cfg: Config) -> None:
         _require(value >= 1, f"budget.{key}", value, "an integer >= 1")
     _require(cfg.budget.batches_per_cycle >= 0, "budget.batches_per_cycle", cfg.budget.batches_per_cycle, ">= 0")
     algo.check_algo_config(cfg.algo)
-    env.validate_env_config(cfg.env, discrete_algo=algo.ALGOS[cfg.algo.name].discrete)
+    task = env.make_task(cfg.env, discrete=algo.ALGOS[cfg.algo.name].discrete)  # validates the env config
     if algo.ALGOS[cfg.algo.name].discrete:
         _require(
             cfg.noise.name == "none",
@@ -229,7 +229,6 @@ def validate(cfg: Config) -> None:
             cfg.noise.name,
             "'none' with algo=dqn (discrete actions take no action noise; noise.random_eps is DQN's epsilon)",
         )
-    task = env.make_task(cfg.env, discrete=algo.ALGOS[cfg.algo.name].discrete)
     _require(
         cfg.buffer.size >= task.max_steps,
         "buffer.size",

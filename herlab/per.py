@@ -58,8 +58,7 @@ class PrioritizedBuffer(ReplayBuffer):
 
     def start_batch(self) -> int:
         """Count a batch; returns its index for the beta schedules. Refuses an empty buffer."""
-        if self.n_transitions == 0:
-            raise RuntimeError("cannot sample from an empty replay buffer: collect an episode first")
+        self.require_transitions()
         self.batches_sampled += 1
         return self.batches_sampled - 1
 
