@@ -14,6 +14,9 @@ Everything runs with one torch thread. Sections:
    (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes.
 3. 4 tiny-budget runs through the joblib launcher with 2 jobs vs one after another.
 4. Peak memory of a process holding a full 1e6-transition buffer (her, per, hgr) and training from it.
+5. Where a herlab DDPG+HER cycle's time goes (the functions doing each part are timed during one run), and the
+   float32 ceiling: env steps/s if the updates cost no more than the minimal PyTorch loop and collection no more
+   than the env's own step, as a ratio to SB3.
 
 The last line is ``herlab/sb3 env-steps ratio: X.XX`` (DDPG+HER).
 """
@@ -21,6 +24,7 @@ The last line is ``herlab/sb3 env-steps ratio: X.XX`` (DDPG+HER).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -79,6 +83,7 @@ def sb3_steps_per_s(algo: str, epochs: int, cycles: int) -> float:
 
     gym.register_envs(gymnasium_robotics)
     th.set_num_threads(1)
+    start = time.perf_counter()  # like herlab's, SB3's time includes building the envs and the model
     env, eval_env = gym.make(ENV_ID), gym.make(ENV_ID)
     learner = {"ddpg": DDPG, "td3": TD3}[algo]
     model = learner(
@@ -91,7 +96,6 @@ def sb3_steps_per_s(algo: str, epochs: int, cycles: int) -> float:
     )
     steps = epochs * cycles * 100
     evaluate = EvalCallback(eval_env, n_eval_episodes=10, eval_freq=cycles * 100, verbose=0)
-    start = time.perf_counter()
     model.learn(total_timesteps=steps, callback=evaluate)
     return steps / (time.perf_counter() - start)
 
@@ -242,6 +246,66 @@ def peak_memory_mb(buffer: str) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
+@contextlib.contextmanager
+def timing(targets: dict):
+    """Time every call of the functions named in ``targets`` (label -> (owner, attribute)); yields label -> s."""
+    totals = {label: 0.0 for label in targets}
+    originals = {label: (owner, name, vars(owner)[name]) for label, (owner, name) in targets.items()}
+
+    def timed(label, function):
+        def wrapper(*args, **kwargs):
+            start = time.perf_counter()
+            try:
+                return function(*args, **kwargs)
+            finally:
+                totals[label] += time.perf_counter() - start
+
+        return wrapper
+
+    for label, (owner, name, function) in originals.items():
+        setattr(owner, name, timed(label, function))
+    try:
+        yield totals
+    finally:
+        for owner, name, function in originals.values():
+            setattr(owner, name, function)
+
+
+def cycle_breakdown(epochs: int, cycles: int) -> dict:
+    """ms per cycle spent in each part of one herlab DDPG+HER run (test episodes included in collection)."""
+    from gymnasium_robotics.envs.robot_env import BaseRobotEnv, MujocoRobotEnv
+
+    import herlab.algo
+    import herlab.buffer
+    import herlab.trainer
+
+    targets = {
+        "train": (herlab.algo.GoalConditionedTrain, "train"),
+        "sample": (herlab.buffer.ReplayBuffer, "sample"),
+        "to_tensors": (herlab.algo, "to_tensors"),
+        "collect": (herlab.trainer, "collect_episodes"),
+        "act": (herlab.algo.GoalAgent, "act"),
+        "env_step": (BaseRobotEnv, "step"),
+        "physics": (MujocoRobotEnv, "_mujoco_step"),
+    }
+    cfg = herlab_config(schedule(epochs, cycles))
+    with timing(targets) as s, tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        herlab.trainer.train(cfg, Path(folder))
+        wall = time.perf_counter() - start
+    n = epochs * cycles / 1000  # ms per cycle
+    parts = {
+        "gradient steps (networks, losses, Adam)": (s["train"] - s["sample"] - s["to_tensors"]) / n,
+        "replay sampling and normalization": (s["sample"] + s["to_tensors"]) / n,
+        "MuJoCo physics (mj_step)": s["physics"] / n,
+        "rest of the env's step (gymnasium-robotics: action, observation, reward)": (s["env_step"] - s["physics"]) / n,
+        "policy forward and exploration noise": s["act"] / n,
+        "vector env and episode bookkeeping": (s["collect"] - s["act"] - s["env_step"]) / n,
+        "everything else (buffer writes, normalizer, start-up, checkpoints)": (wall - s["train"] - s["collect"]) / n,
+    }
+    return {"parts": parts, "wall_ms": wall / n, "env_step_ms": s["env_step"] / n}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="1 epoch x 10 cycles per run, 1 round")
@@ -268,6 +332,10 @@ def main() -> None:
                 schedule(epochs, cycles, episodes=4) + [f"n_envs={n}", f"vector_env={'async' if n > 1 else 'sync'}"]
             )
         )
+    # One short run of each first, so that one-time imports (torch._dynamo comes with the first Adam) and caches
+    # are not charged to whichever run comes first.
+    herlab_steps_per_s(schedule(1, 1))
+    sb3_steps_per_s("ddpg", 1, 1)
     rates = {name: [] for name in runs}
     for r in range(rounds):
         for name, run in runs.items():
@@ -305,6 +373,19 @@ def main() -> None:
     print("| --- | ---: |")
     for buffer in ("uniform", "her", "per", "hgr"):
         print(f"| {buffer} | {peak_memory_mb(buffer):,.0f} |")
+
+    breakdown = cycle_breakdown(epochs, cycles)
+    print(f"\n## where a herlab ddpg+her cycle's time goes (one run, {epochs} epoch(s) x {cycles} cycles)\n")
+    print("| part | ms per cycle | share |")
+    print("| --- | ---: | ---: |")
+    for name, ms in breakdown["parts"].items():
+        print(f"| {name} | {ms:.1f} | {ms / breakdown['wall_ms']:.0%} |")
+    print(f"| whole cycle | {breakdown['wall_ms']:.1f} | 100% |")
+    batches = int(herlab_config(schedule(1, 1)).budget.batches_per_cycle)
+    ceiling_ms = batches * costs["pytorch"] + breakdown["env_step_ms"]
+    ceiling = 100 / (ceiling_ms / 1000)  # 100 training env steps per cycle
+    print(f"\nfloat32 ceiling: {batches} minimal-PyTorch updates + the env's own steps = {ceiling_ms:.0f} ms per cycle, "
+          f"{ceiling:.0f} env steps/s, {ceiling / median['sb3 ddpg+her']:.2f}x SB3")
 
     print(f"\nherlab/sb3 env-steps ratio: {median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}")
 

@@ -10,12 +10,16 @@ lacks and the HER paper's code does:
 
 Targets are updated once per cycle by :meth:`GoalAgent.update_targets`, after the cycle's gradient steps, as in
 OpenAI baselines. The learner sees one flat input per transition: ``[norm(obs), norm(goal)]``.
+
+Because the target networks and the normalizer change only between cycles, a buffer whose draws do not depend on
+the updates (uniform, her) has its whole cycle of batches drawn first and their TD targets computed in one pass;
+prioritized buffers are sampled batch by batch (see :meth:`ReplayTargets.replay_batches`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Callable, Dict, Optional
+from dataclasses import dataclass, fields
+from typing import Callable, Dict, Iterator, Optional, Sequence, Tuple
 
 import numpy as np
 import torch as th
@@ -88,7 +92,7 @@ class TrainStats:
 
 @dataclass
 class LearnerBatch:
-    """A :class:`GoalBatch` as tensors the networks take."""
+    """One or more :class:`GoalBatch` es as tensors the networks take, rows in order."""
 
     observation: th.Tensor
     next_observation: th.Tensor
@@ -97,16 +101,21 @@ class LearnerBatch:
     done: th.Tensor  # (B, 1)
     weight: th.Tensor  # (B, 1)
 
+    def rows(self, index: slice) -> "LearnerBatch":
+        return LearnerBatch(*(getattr(self, f.name)[index] for f in fields(self)))
 
-def to_tensors(batch: GoalBatch, normalize: ObsGoalNormalizer) -> LearnerBatch:
-    column = lambda x: th.from_numpy(np.ascontiguousarray(x, dtype=np.float32)).reshape(-1, 1)  # noqa: E731
+
+def to_tensors(batches: Sequence[GoalBatch], normalize: ObsGoalNormalizer) -> LearnerBatch:
+    field = lambda name: np.concatenate([getattr(b, name) for b in batches])  # noqa: E731
+    column = lambda name: th.from_numpy(field(name).astype(np.float32)).reshape(-1, 1)  # noqa: E731
+    goal = field("goal")
     return LearnerBatch(
-        observation=th.from_numpy(normalize(batch.observation, batch.goal)),
-        next_observation=th.from_numpy(normalize(batch.next_observation, batch.goal)),
-        action=th.from_numpy(batch.action),
-        reward=column(batch.reward),
-        done=column(batch.done),
-        weight=column(batch.weight),
+        observation=th.from_numpy(normalize(field("observation"), goal)),
+        next_observation=th.from_numpy(normalize(field("next_observation"), goal)),
+        action=th.from_numpy(field("action")),
+        reward=column("reward"),
+        done=column("done"),
+        weight=column("weight"),
     )
 
 
@@ -116,34 +125,64 @@ def matmul_precision(precision: str):
     return th.autocast("cpu", dtype=th.bfloat16, enabled=precision == "bfloat16")
 
 
-class GoalConditionedTrain:
-    """``train()`` shared by DDPG and TD3 (SB3's DDPG is a TD3 with one critic, no smoothing, no delay)."""
+# At most this many rows go through one target pass (40 batches of 256 fit; a few MB of activations).
+TARGET_PASS_ROWS = 1 << 14
+
+
+class ReplayTargets:
+    """Replay batches paired with their TD targets, for every learner; each defines :meth:`td_target`."""
 
     replay_buffer: ReplayBuffer
     normalizer: ObsGoalNormalizer
-    action_l2: float
     target_bounds: Optional[tuple]
     precision: str
+
+    def td_target(self, data: LearnerBatch) -> th.Tensor:
+        raise NotImplementedError
+
+    def clip_target(self, target_q: th.Tensor) -> th.Tensor:
+        return target_q if self.target_bounds is None else target_q.clamp(*self.target_bounds)
+
+    def replay_batches(self, n: int, batch_size: int) -> Iterator[Tuple[GoalBatch, LearnerBatch, th.Tensor]]:
+        """The cycle's ``n`` batches, each with its TD targets y (B, 1).
+
+        A prioritized buffer's next batch depends on the priorities the last update sent back, so it is drawn one
+        batch at a time. Any other buffer's draws do not depend on the updates, and the target networks and the
+        normalizer change only between cycles, so all ``n`` batches are drawn first (the same draws, in the same
+        order) and their targets computed in one forward pass: the same y, for a fraction of the calls.
+        """
+        per_pass = 1 if self.replay_buffer.prioritized else max(1, TARGET_PASS_ROWS // batch_size)
+        for first in range(0, n, per_pass):
+            batches = [self.replay_buffer.sample(batch_size) for _ in range(min(per_pass, n - first))]
+            data = to_tensors(batches, self.normalizer)
+            target_q = self.td_target(data)
+            for j, batch in enumerate(batches):
+                rows = slice(j * batch_size, (j + 1) * batch_size)
+                yield batch, data.rows(rows), target_q[rows]
+
+
+class GoalConditionedTrain(ReplayTargets):
+    """``train()`` shared by DDPG and TD3 (SB3's DDPG is a TD3 with one critic, no smoothing, no delay)."""
+
+    action_l2: float
+
+    def td_target(self, data: LearnerBatch) -> th.Tensor:
+        with th.no_grad(), matmul_precision(self.precision):
+            next_action = self.actor_target(data.next_observation).float()
+            if self.target_policy_noise > 0:  # TD3's target policy smoothing
+                smoothing = th.randn_like(next_action) * self.target_policy_noise
+                smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
+                next_action = (next_action + smoothing).clamp(-1.0, 1.0)
+            next_q = th.cat(self.critic_target(data.next_observation, next_action), dim=1).float()
+            next_q = next_q.min(dim=1, keepdim=True).values  # one critic (DDPG) or clipped double Q (TD3)
+            # Seed 001 eq. (1): y = r + gamma * Q'(s', mu'(s')), cut at terminal transitions.
+            return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
         self.policy.set_training_mode(True)
         critic_losses, actor_losses, q_means = [], [], []
-        for _ in range(gradient_steps):
+        for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            batch = self.replay_buffer.sample(batch_size)
-            data = to_tensors(batch, self.normalizer)
-            with th.no_grad(), matmul_precision(self.precision):
-                next_action = self.actor_target(data.next_observation).float()
-                if self.target_policy_noise > 0:  # TD3's target policy smoothing
-                    smoothing = th.randn_like(next_action) * self.target_policy_noise
-                    smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
-                    next_action = (next_action + smoothing).clamp(-1.0, 1.0)
-                next_q = th.cat(self.critic_target(data.next_observation, next_action), dim=1).float()
-                next_q = next_q.min(dim=1, keepdim=True).values  # one critic (DDPG) or clipped double Q (TD3)
-                # Seed 001 eq. (1): y = r + gamma * Q'(s', mu'(s')), cut at terminal transitions.
-                target_q = data.reward + (1.0 - data.done) * self.gamma * next_q
-                if self.target_bounds is not None:
-                    target_q = target_q.clamp(*self.target_bounds)
             with matmul_precision(self.precision):
                 current_q = [q.float() for q in self.critic(data.observation, data.action)]
             td_errors = [q - target_q for q in current_q]
@@ -152,9 +191,9 @@ class GoalConditionedTrain:
             self.critic.optimizer.zero_grad()
             critic_loss.backward()
             self.critic.optimizer.step()
-            # Prioritized buffers get the mean |delta| over the critics.
-            abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
-            self.replay_buffer.update_priorities(batch, abs_td.detach().numpy())
+            if self.replay_buffer.prioritized:  # they get the mean |delta| over the critics
+                abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
+                self.replay_buffer.update_priorities(batch, abs_td.detach().numpy())
             critic_losses.append(critic_loss.item())
             q_means.append(current_q[0].mean().item())
 
@@ -194,26 +233,19 @@ class HerlabTD3(GoalConditionedTrain, TD3):
     """SB3's TD3 with herlab's goal-conditioned ``train()``."""
 
 
-class HerlabDQN(DQN):
+class HerlabDQN(ReplayTargets, DQN):
     """SB3's DQN with herlab's goal-conditioned ``train()`` (used for bit flipping)."""
 
-    replay_buffer: ReplayBuffer
-    normalizer: ObsGoalNormalizer
-    target_bounds: Optional[tuple]
-    precision: str
+    def td_target(self, data: LearnerBatch) -> th.Tensor:
+        with th.no_grad(), matmul_precision(self.precision):
+            next_q = self.q_net_target(data.next_observation).float().max(dim=1, keepdim=True).values
+            return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
         self.policy.set_training_mode(True)
         losses, q_means = [], []
-        for _ in range(gradient_steps):
+        for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            batch = self.replay_buffer.sample(batch_size)
-            data = to_tensors(batch, self.normalizer)
-            with th.no_grad(), matmul_precision(self.precision):
-                next_q = self.q_net_target(data.next_observation).float().max(dim=1, keepdim=True).values
-                target_q = data.reward + (1.0 - data.done) * self.gamma * next_q
-                if self.target_bounds is not None:
-                    target_q = target_q.clamp(*self.target_bounds)
             with matmul_precision(self.precision):
                 current_q = self.q_net(data.observation).float().gather(1, data.action.long())
             delta = current_q - target_q
@@ -222,7 +254,8 @@ class HerlabDQN(DQN):
             loss.backward()
             th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
             self.policy.optimizer.step()
-            self.replay_buffer.update_priorities(batch, delta.detach().abs().squeeze(1).numpy())
+            if self.replay_buffer.prioritized:
+                self.replay_buffer.update_priorities(batch, delta.detach().abs().squeeze(1).numpy())
             losses.append(loss.item())
             q_means.append(current_q.mean().item())
         return TrainStats(

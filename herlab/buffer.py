@@ -9,7 +9,8 @@ Every buffer answers the same two calls, so the trainer never asks which buffer 
 - :meth:`ReplayBuffer.sample` returns a :class:`GoalBatch` whose ``weight`` holds importance-sampling weights
   (all ones for ``uniform`` and ``her``);
 - :meth:`ReplayBuffer.update_priorities` takes the batch and its TD errors after a gradient step (a no-op for
-  ``uniform`` and ``her``).
+  ``uniform`` and ``her``); learners send them only to buffers with ``prioritized`` set, and draw the batches of
+  the others a whole cycle at a time.
 """
 
 from __future__ import annotations
@@ -89,6 +90,9 @@ class ReplayBuffer:
         0 for plain replay
     :param rng: the run's numpy generator
     """
+
+    # Whether a batch's draw depends on the priorities sent back after earlier updates (PER, HGR).
+    prioritized = False
 
     def __init__(
         self,

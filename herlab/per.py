@@ -38,6 +38,7 @@ class PrioritizedBuffer(ReplayBuffer):
     """
 
     state_fields = ReplayBuffer.state_fields + ("max_priority", "batches_sampled")
+    prioritized = True
 
     def __init__(
         self,

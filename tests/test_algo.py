@@ -7,6 +7,7 @@ import pytest
 import torch as th
 from stable_baselines3 import DDPG, DQN, TD3
 
+import herlab.algo
 from herlab.algo import ALGOS, HerlabDDPG, HerlabDQN, HerlabTD3, Normalizer, build_agent
 from herlab.buffer import ReplayBuffer
 from herlab.config import AlgoConfig, NoiseConfig
@@ -21,6 +22,7 @@ class RecordingBuffer(ReplayBuffer):
     """A HER buffer that can force IS weights and records the priority updates it receives."""
 
     forced_weight = None
+    prioritized = True  # so that the learners send it |TD| and sample it batch by batch
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
@@ -61,6 +63,27 @@ def agent_for(algo: str, task=None, **algo_overrides):
     for n in range(4):
         agent.normalizer.update(line_episode(5, offset=float(n))) if algo != "dqn" else None
     return agent, buffer
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+@pytest.mark.parametrize("rows_per_pass", [64, 1 << 14])
+def test_a_cycle_of_targets_in_one_pass_trains_as_batch_by_batch(algo, rows_per_pass, monkeypatch):
+    """Non-prioritized buffers get the cycle's batches drawn first and their TD targets in one pass (or passes of
+    ``rows_per_pass``); the networks must end where batch-by-batch sampling and targets take them."""
+    monkeypatch.setattr(herlab.algo, "TARGET_PASS_ROWS", rows_per_pass)
+    params, rng_states, stats = {}, {}, {}
+    for prioritized in (False, True):
+        agent, buffer = agent_for(algo)
+        buffer.prioritized = prioritized  # True: one batch, one target pass at a time
+        th.manual_seed(0)  # TD3's target smoothing noise
+        stats[prioritized] = agent.train(n_batches=6, batch_size=32)
+        params[prioritized] = [p.detach().clone() for p in agent.model.policy.parameters()]
+        rng_states[prioritized] = buffer.rng.bit_generator.state
+        assert len(buffer.updates) == (6 if prioritized else 0)
+    assert rng_states[False] == rng_states[True]  # the same draws
+    for a, b in zip(params[False], params[True]):
+        th.testing.assert_close(a, b, rtol=1e-5, atol=1e-6)
+    assert stats[False].critic_loss == pytest.approx(stats[True].critic_loss, rel=1e-5)
 
 
 def test_learners_are_sb3_classes():
