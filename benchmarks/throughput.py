@@ -145,36 +145,54 @@ def mlp(sizes, out_act=None):
     return th.nn.Sequential(*layers)
 
 
+class MinimalDDPG:
+    """The DDPG update written as plainly as PyTorch allows: 3x256 actor and critic, fused Adam, target clipped to
+    [-50, 0], action L2 1.0, the critic frozen during the actor's backward pass."""
+
+    def __init__(self, obs_dim: int = 25 + 3, act_dim: int = 4) -> None:
+        self.actor, self.critic = self.nets(obs_dim, act_dim)
+        self.actor_target, self.critic_target = self.nets(obs_dim, act_dim)
+        self.actor_target.load_state_dict(self.actor.state_dict())
+        self.critic_target.load_state_dict(self.critic.state_dict())
+        self.actor_opt = th.optim.Adam(self.actor.parameters(), 1e-3, fused=True)
+        self.critic_opt = th.optim.Adam(self.critic.parameters(), 1e-3, fused=True)
+
+    @staticmethod
+    def nets(obs_dim, act_dim):
+        return mlp([obs_dim, 256, 256, 256, act_dim], th.nn.Tanh()), mlp([obs_dim + act_dim, 256, 256, 256, 1])
+
+    def step(self, s, a, r, s2) -> None:
+        with th.no_grad():
+            y = (r + 0.98 * self.critic_target(th.cat([s2, self.actor_target(s2)], 1))).clamp(-50, 0)
+        critic_loss = (self.critic(th.cat([s, a], 1)) - y).pow(2).mean()
+        self.critic_opt.zero_grad()
+        critic_loss.backward()
+        self.critic_opt.step()
+        self.critic.requires_grad_(False)
+        pi = self.actor(s)
+        actor_loss = -self.critic(th.cat([s, pi], 1)).mean() + pi.pow(2).mean()
+        self.actor_opt.zero_grad()
+        actor_loss.backward()
+        self.actor_opt.step()
+        self.critic.requires_grad_(True)
+
+    @th.no_grad()
+    def update_targets(self, tau: float = 0.05) -> None:
+        for net, target in ((self.actor, self.actor_target), (self.critic, self.critic_target)):
+            th._foreach_lerp_(list(target.parameters()), list(net.parameters()), tau)
+
+
 def minimal_ddpg_update(n: int):
-    """The same DDPG update written as plainly as PyTorch allows: 3x256 actor and critic, batch 256."""
+    """ms per update of :class:`MinimalDDPG` on a fixed batch of 256, and the update's matmul FLOPs."""
     obs_dim, act_dim, batch = 25 + 3, 4, 256
-    actor, critic = mlp([obs_dim, 256, 256, 256, act_dim], th.nn.Tanh()), mlp([obs_dim + act_dim, 256, 256, 256, 1])
-    actor_t, critic_t = mlp([obs_dim, 256, 256, 256, act_dim], th.nn.Tanh()), mlp([obs_dim + act_dim, 256, 256, 256, 1])
-    actor_opt = th.optim.Adam(actor.parameters(), 1e-3, fused=True)
-    critic_opt = th.optim.Adam(critic.parameters(), 1e-3, fused=True)
+    learner = MinimalDDPG(obs_dim, act_dim)
     s, s2 = th.randn(batch, obs_dim), th.randn(batch, obs_dim)
     a, r = th.rand(batch, act_dim) * 2 - 1, -th.rand(batch, 1).round()
-
-    def step():
-        with th.no_grad():
-            y = (r + 0.98 * critic_t(th.cat([s2, actor_t(s2)], 1))).clamp(-50, 0)
-        critic_loss = (critic(th.cat([s, a], 1)) - y).pow(2).mean()
-        critic_opt.zero_grad()
-        critic_loss.backward()
-        critic_opt.step()
-        critic.requires_grad_(False)
-        pi = actor(s)
-        actor_loss = -critic(th.cat([s, pi], 1)).mean() + pi.pow(2).mean()
-        actor_opt.zero_grad()
-        actor_loss.backward()
-        actor_opt.step()
-        critic.requires_grad_(True)
-
     for _ in range(5):
-        step()
+        learner.step(s, a, r, s2)
     start = time.perf_counter()
     for _ in range(n):
-        step()
+        learner.step(s, a, r, s2)
     ms = (time.perf_counter() - start) / n * 1000
 
     def forward_flops(sizes):
@@ -185,6 +203,78 @@ def minimal_ddpg_update(n: int):
     # through the actor (2x) and through the critic's inputs only (1x, its weights are frozen).
     flops = (fa + fc) + 3 * fc + 3 * fa + 2 * fc
     return ms, flops
+
+
+def minimal_ddpg_her(epochs: int, cycles: int, env_id: str = ENV_ID) -> tuple:
+    """(env steps/s, last test success rate) of the same training run written as plainly as gymnasium, numpy and PyTorch allow: one env,
+    future relabeling with k=4, running mean/std normalization, the behaviour policy's noise, 10 test episodes per
+    epoch and :class:`MinimalDDPG`. Nothing a framework adds (configs, logging, checkpoints, several buffers and
+    strategies): the practical limit of a whole run with these libraries."""
+    import gymnasium as gym
+    import gymnasium_robotics
+
+    gym.register_envs(gymnasium_robotics)
+    start = time.perf_counter()
+    env, eval_env = gym.make(env_id), gym.make(env_id)
+    T, batch = 50, 256
+    spaces = env.observation_space
+    obs_dim, goal_dim, act_dim = spaces["observation"].shape[0], spaces["desired_goal"].shape[0], env.action_space.shape[0]
+    slots = 1_000_000 // T
+    states = np.zeros((slots, T + 1, obs_dim), np.float32)
+    achieved = np.zeros((slots, T + 1, goal_dim), np.float32)
+    goals, actions = np.zeros((slots, T, goal_dim), np.float32), np.zeros((slots, T, act_dim), np.float32)
+    stored = 0
+    rng = np.random.default_rng(0)
+    sums = {"o": np.zeros(obs_dim), "g": np.zeros(goal_dim)}
+    squares = {"o": np.zeros(obs_dim), "g": np.zeros(goal_dim)}
+    counts = {"o": 0, "g": 0}
+    mean, std = {"o": 0.0, "g": 0.0}, {"o": 1.0, "g": 1.0}
+    learner = MinimalDDPG(obs_dim + goal_dim, act_dim)
+
+    def norm(o, g):
+        x = np.concatenate([np.clip((o - mean["o"]) / std["o"], -5, 5), np.clip((g - mean["g"]) / std["g"], -5, 5)], -1)
+        return th.from_numpy(x.astype(np.float32))
+
+    def episode(environment, explore):
+        obs, _ = environment.reset()
+        o, ag, g, a = [obs["observation"]], [obs["achieved_goal"]], [], []
+        for _ in range(T):
+            with th.no_grad():
+                action = learner.actor(norm(obs["observation"][None], obs["desired_goal"][None]))[0].numpy()
+            if explore:
+                action = np.clip(action + 0.2 * rng.standard_normal(act_dim), -1, 1)
+                if rng.random() < 0.3:
+                    action = rng.uniform(-1, 1, act_dim)
+            g.append(obs["desired_goal"])
+            obs, _, _, _, info = environment.step(action)
+            o.append(obs["observation"]), ag.append(obs["achieved_goal"]), a.append(action)
+        return o, ag, g, a, info["is_success"]
+
+    for _ in range(epochs):
+        for _ in range(cycles):
+            for _ in range(2):
+                o, ag, g, a = episode(env, explore=True)[:4]
+                slot = stored % slots
+                states[slot], achieved[slot], goals[slot], actions[slot] = o, ag, g, a
+                stored += 1
+                for key, x in (("o", np.asarray(o)), ("g", np.concatenate([g, ag[1:]]))):
+                    sums[key] += x.sum(0)
+                    squares[key] += (x**2).sum(0)
+                    counts[key] += len(x)
+                    mean[key] = sums[key] / counts[key]
+                    std[key] = np.sqrt(np.maximum(squares[key] / counts[key] - mean[key] ** 2, 1e-4))
+            for _ in range(40):
+                ep, t = rng.integers(min(stored, slots), size=batch), rng.integers(T, size=batch)
+                goal = goals[ep, t].copy()
+                relabel = rng.random(batch) < 0.8  # 1 - 1/(1+k), k = 4
+                future = rng.integers(t[relabel] + 1, T + 1)
+                goal[relabel] = achieved[ep[relabel], future]
+                reward = -(np.linalg.norm(achieved[ep, t + 1] - goal, axis=-1) > 0.05).astype(np.float32)
+                learner.step(norm(states[ep, t], goal), th.from_numpy(actions[ep, t]),
+                             th.from_numpy(reward)[:, None], norm(states[ep, t + 1], goal))
+            learner.update_targets()
+        success = np.mean([episode(eval_env, explore=False)[4] for _ in range(10)])
+    return epochs * cycles * 100 / (time.perf_counter() - start), float(success)
 
 
 def matmul_flops_per_s() -> float:
@@ -318,6 +408,7 @@ def main() -> None:
     runs = {
         "herlab ddpg+her": lambda: herlab_steps_per_s(schedule(epochs, cycles)),
         "sb3 ddpg+her": lambda: sb3_steps_per_s("ddpg", epochs, cycles),
+        "minimal ddpg+her loop (gymnasium + numpy + PyTorch)": lambda: minimal_ddpg_her(epochs, cycles)[0],
         "herlab td3+her": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["algo=td3"]),
         "sb3 td3+her": lambda: sb3_steps_per_s("td3", epochs, cycles),
         "herlab ddpg+her, algo.precision=bfloat16": lambda: herlab_steps_per_s(

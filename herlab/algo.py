@@ -125,8 +125,9 @@ def matmul_precision(precision: str):
     return th.autocast("cpu", dtype=th.bfloat16, enabled=precision == "bfloat16")
 
 
-# At most this many rows go through one target pass (40 batches of 256 fit; a few MB of activations).
-TARGET_PASS_ROWS = 1 << 14
+# Rows per target pass. Measured on one thread (3x256 nets, per 256 rows): 2.0 ms in passes of 256 rows, 1.6 ms in
+# passes of 1024, 2.1 ms in one pass of 10240, where each layer's activations (10 MB) no longer fit in L2 cache.
+TARGET_PASS_ROWS = 1024
 
 
 class ReplayTargets:
