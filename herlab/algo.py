@@ -12,8 +12,8 @@ Targets are updated once per cycle by :meth:`GoalAgent.update_targets`, after th
 OpenAI baselines. The learner sees one flat input per transition: ``[norm(obs), norm(goal)]``.
 
 Because the target networks and the normalizer change only between cycles, a buffer whose draws do not depend on
-the updates (uniform, her) has its whole cycle of batches drawn first and their TD targets computed in one pass;
-prioritized buffers are sampled batch by batch (see :meth:`ReplayTargets.replay_batches`).
+the updates (uniform, her) has its whole cycle of batches drawn first and their TD targets computed in passes of
+``TARGET_PASS_ROWS`` rows; prioritized buffers are sampled batch by batch (see :meth:`ReplayTargets.replay_batches`).
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ class TrainStats:
 
 @dataclass
 class LearnerBatch:
-    """One or more :class:`GoalBatch` es as tensors the networks take, rows in order."""
+    """The rows of one or more :class:`GoalBatch` objects, in order, as tensors the networks take."""
 
     observation: th.Tensor
     next_observation: th.Tensor
@@ -150,7 +150,8 @@ class ReplayTargets:
         A prioritized buffer's next batch depends on the priorities the last update sent back, so it is drawn one
         batch at a time. Any other buffer's draws do not depend on the updates, and the target networks and the
         normalizer change only between cycles, so all ``n`` batches are drawn first (the same draws, in the same
-        order) and their targets computed in one forward pass: the same y, for a fraction of the calls.
+        order) and their targets computed ``TARGET_PASS_ROWS`` rows per forward pass: the same y, in fewer and
+        larger matmuls.
         """
         per_pass = 1 if self.replay_buffer.prioritized else max(1, TARGET_PASS_ROWS // batch_size)
         for first in range(0, n, per_pass):
