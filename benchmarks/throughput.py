@@ -15,8 +15,8 @@ Everything runs with one torch thread. Sections:
 3. 4 tiny-budget runs through the joblib launcher with 2 jobs vs one after another.
 4. Peak memory of a process holding a full 1e6-transition buffer (her, per, hgr) and training from it.
 5. Where a herlab DDPG+HER cycle's time goes (the functions doing each part are timed during one run), and the
-   float32 ceiling: env steps/s if the updates cost no more than the minimal PyTorch loop and collection no more
-   than the env's own step, as a ratio to SB3.
+   float32 ceiling: how much faster that run would be if its updates cost no more than the minimal PyTorch loop's
+   and collection no more than the env's own step, as a ratio to herlab and to SB3.
 
 The last line is ``herlab/sb3 env-steps ratio: X.XX`` (DDPG+HER).
 """
@@ -361,6 +361,9 @@ def timing(targets: dict):
             setattr(owner, name, function)
 
 
+GRADIENT_STEPS = "gradient steps (networks, losses, Adam)"
+
+
 def cycle_breakdown(epochs: int, cycles: int) -> dict:
     """ms per cycle spent in each part of one herlab DDPG+HER run (test episodes included in collection)."""
     from gymnasium_robotics.envs.robot_env import BaseRobotEnv, MujocoRobotEnv
@@ -385,7 +388,7 @@ def cycle_breakdown(epochs: int, cycles: int) -> dict:
         wall = time.perf_counter() - start
     n = epochs * cycles / 1000  # ms per cycle
     parts = {
-        "gradient steps (networks, losses, Adam)": (s["train"] - s["sample"] - s["to_tensors"]) / n,
+        GRADIENT_STEPS: (s["train"] - s["sample"] - s["to_tensors"]) / n,
         "replay sampling and normalization": (s["sample"] + s["to_tensors"]) / n,
         "MuJoCo physics (mj_step)": s["physics"] / n,
         "rest of the env's step (gymnasium-robotics: action, observation, reward)": (s["env_step"] - s["physics"]) / n,
@@ -472,11 +475,14 @@ def main() -> None:
     for name, ms in breakdown["parts"].items():
         print(f"| {name} | {ms:.1f} | {ms / breakdown['wall_ms']:.0%} |")
     print(f"| whole cycle | {breakdown['wall_ms']:.1f} | 100% |")
-    batches = int(herlab_config(schedule(1, 1)).budget.batches_per_cycle)
-    ceiling_ms = batches * costs["pytorch"] + breakdown["env_step_ms"]
-    ceiling = 100 / (ceiling_ms / 1000)  # 100 training env steps per cycle
-    print(f"\nfloat32 ceiling: {batches} minimal-PyTorch updates + the env's own steps = {ceiling_ms:.0f} ms per cycle, "
-          f"{ceiling:.0f} env steps/s, {ceiling / median['sb3 ddpg+her']:.2f}x SB3")
+    # The breakdown run's gradient steps at the minimal loop's cost per update (the two costs measured back to back
+    # above, so that machine drift between sections cancels), plus the env's own steps in that run.
+    gradient_ms = breakdown["parts"][GRADIENT_STEPS] * costs["pytorch"] / costs["herlab"]
+    ceiling_ms = gradient_ms + breakdown["env_step_ms"]
+    speedup = breakdown["wall_ms"] / ceiling_ms  # against the breakdown run
+    print(f"\nfloat32 ceiling: gradient steps at the minimal loop's cost + the env's own steps = {ceiling_ms:.0f} of "
+          f"{breakdown['wall_ms']:.0f} ms per cycle: {speedup:.2f}x herlab, "
+          f"{speedup * median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}x SB3")
 
     print(f"\nherlab/sb3 env-steps ratio: {median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}")
 

@@ -73,10 +73,12 @@ class RngStateWrapper(gym.Wrapper):
 
 def make_vector_env(task: GoalTask, n_envs: int, kind: str, seed: int) -> gym.vector.VectorEnv:
     """``n_envs`` copies of the task stepped together, in this process (``sync``) or in subprocesses (``async``).
-    Autoreset is off: :func:`collect_episodes` resets envs itself, so every episode starts at a cycle boundary."""
+    Autoreset is off: :func:`collect_episodes` resets envs itself, so every episode starts at a cycle boundary.
+    ``copy=False``: the vector env hands out its own observation arrays, which it overwrites at the next step;
+    :func:`collect_episodes` copies what it keeps, so the vector env's deep copy of every observation is spared."""
     factories = [lambda i=i: RngStateWrapper(task.make(), i) for i in range(n_envs)]
     vector_class = gym.vector.AsyncVectorEnv if kind == "async" else gym.vector.SyncVectorEnv
-    venv = vector_class(factories, autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+    venv = vector_class(factories, copy=False, autoreset_mode=gym.vector.AutoresetMode.DISABLED)
     venv.reset(seed=[seed + i for i in range(n_envs)])
     venv.action_space.seed(seed)
     return venv
@@ -86,43 +88,47 @@ def collect_episodes(venv: gym.vector.VectorEnv, agent: GoalAgent, task: GoalTas
     """``n_episodes`` whole episodes, ``venv.num_envs`` at a time with one batched policy forward per step.
 
     Each env's episode is recorded until it ends (termination or the time limit); an env that ends while others
-    still run is reset and stepped on unrecorded, so that the vector env can keep stepping all of them.
+    still run is reset and stepped on unrecorded, so that the vector env can keep stepping all of them. Every
+    env's row is written at every step (one array write for all envs); an episode keeps only its first
+    ``length`` steps.
     """
-    n_envs = venv.num_envs
+    n_envs, T = venv.num_envs, task.max_steps
     episodes: List[Episode] = []
     while len(episodes) < n_episodes:
         wanted = min(n_envs, n_episodes - len(episodes))
+        observation = np.zeros((n_envs, T + 1, task.obs_dim), dtype=np.float32)
+        achieved = np.zeros((n_envs, T + 1, task.goal_dim), dtype=np.float32)
+        desired = np.zeros((n_envs, T, task.goal_dim), dtype=np.float32)
+        actions = np.zeros((n_envs, T, task.action_dim), dtype=np.float32)
+        length = np.zeros(n_envs, dtype=np.int64)
+        success = np.zeros(n_envs, dtype=bool)
+        recording = np.arange(n_envs) < wanted
         obs, _ = venv.reset()
         agent.exploration.reset()
-        recording = np.arange(n_envs) < wanted
-        observations = [[o] for o in obs["observation"]]
-        achieved = [[a] for a in obs["achieved_goal"]]
-        desired, actions = [[] for _ in range(n_envs)], [[] for _ in range(n_envs)]
-        success = np.zeros(n_envs, dtype=bool)
-        for _ in range(task.max_steps):
-            goal = np.asarray(obs["desired_goal"], dtype=np.float32)
-            action = agent.act(np.asarray(obs["observation"], dtype=np.float32), goal, explore)
+        observation[:, 0], achieved[:, 0] = obs["observation"], obs["achieved_goal"]
+        for t in range(T):
+            # astype copies: the vector env overwrites its observation arrays at the next step
+            state, goal = obs["observation"].astype(np.float32), obs["desired_goal"].astype(np.float32)
+            action = agent.act(state, goal, explore)
+            desired[:, t], actions[:, t] = goal, action.reshape(n_envs, -1)
             obs, _, terminated, truncated, info = venv.step(action)
+            observation[:, t + 1], achieved[:, t + 1] = obs["observation"], obs["achieved_goal"]
+            length[recording] = t + 1
             ended = np.logical_or(terminated, truncated)
-            for i in np.flatnonzero(recording):
-                observations[i].append(obs["observation"][i])
-                achieved[i].append(obs["achieved_goal"][i])
-                desired[i].append(goal[i])
-                actions[i].append(action[i])
-                if ended[i]:
-                    success[i] = bool(info["is_success"][i])
+            success[recording & ended] = np.asarray(info["is_success"], dtype=bool)[recording & ended]
             recording &= ~ended
             if not recording.any():
                 break
             if ended.any():
                 obs, _ = venv.reset(options={"reset_mask": ended})
         for i in range(wanted):
+            L = length[i]
             episodes.append(
                 Episode(
-                    observation=np.asarray(observations[i], dtype=np.float32),
-                    achieved_goal=np.asarray(achieved[i], dtype=np.float32),
-                    desired_goal=np.asarray(desired[i], dtype=np.float32),
-                    action=np.asarray(actions[i], dtype=np.float32).reshape(len(actions[i]), -1),
+                    observation=observation[i, : L + 1],
+                    achieved_goal=achieved[i, : L + 1],
+                    desired_goal=desired[i, :L],
+                    action=actions[i, :L],
                     success=bool(success[i]),
                 )
             )

@@ -168,7 +168,8 @@ def test_greedy_actions_are_deterministic_batched_and_in_bounds():
     a1, a2 = agent.act(obs, goal, explore=False), agent.act(obs, goal, explore=False)
     np.testing.assert_array_equal(a1, a2)
     assert a1.shape == (3, 1) and np.abs(a1).max() <= 1.0
-    np.testing.assert_array_equal(a1[0], a1[2])  # same state and goal, same action
+    # same state and goal, same action (up to BLAS's rounding, which may differ between rows of one batch)
+    np.testing.assert_allclose(a1[0], a1[2], rtol=1e-6, atol=1e-7)
     np.testing.assert_allclose(agent.act(obs[1:2], goal[1:2], explore=False), a1[1:2], rtol=1e-6)
 
 
@@ -182,3 +183,38 @@ def test_bfloat16_train_step_matches_float32_closely(algo):
         assert np.isfinite(stats.critic_loss) and all(p.dtype == th.float32 for p in agent.model.policy.parameters())
     # same seed, same batch, same weights: only the matmul precision differs
     assert losses["bfloat16"] == pytest.approx(losses["float32"], rel=0.05)
+
+
+def torch_policy(agent, x: np.ndarray) -> np.ndarray:
+    """What SB3's own networks output for normalized inputs ``x``: the actor's action, or the DQN's Q-values."""
+    model = agent.model
+    with th.no_grad():
+        net = model.q_net if isinstance(model, HerlabDQN) else model.actor
+        return net(th.from_numpy(x)).numpy()
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+def test_acting_policy_follows_the_networks_through_updates_loads_and_new_storage(algo):
+    agent, _ = agent_for(algo)
+    x = np.random.default_rng(1).normal(size=(5, agent.model.observation_space.shape[0])).astype(np.float32)
+
+    def check():
+        np.testing.assert_allclose(agent.policy(x), torch_policy(agent, x), rtol=1e-5, atol=1e-6)
+
+    check()
+    before = agent.policy(x).copy()
+    agent.train(n_batches=3, batch_size=32)  # the optimizer steps the parameters in place
+    assert not np.allclose(agent.policy(x), before)
+    check()
+    other, _ = agent_for(algo)
+    other.train(n_batches=5, batch_size=32)
+    agent.load_state_dict(other.state_dict())
+    check()
+    layer = agent.model.acting_network()[0]
+    layer.weight.data = layer.weight.data * 2.0  # new storage: the numpy views must be rebuilt
+    check()
+
+
+def test_acting_policy_refuses_layers_it_cannot_run():
+    with pytest.raises(TypeError, match="Linear, ReLU and Tanh layers, not ELU"):
+        herlab.algo.NumpyMLP(th.nn.Sequential(th.nn.Linear(2, 2), th.nn.ELU()))

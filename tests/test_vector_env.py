@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from herlab.trainer import Trainer, collect_episodes, train
+from herlab.trainer import Trainer, collect_episodes, make_vector_env, train
 
 from conftest import typed_cfg
 
@@ -45,6 +45,29 @@ def test_fetch_episodes_are_continuous_per_env():
         assert step.max() < 0.1  # the gripper moves a few cm per step: no jump between envs
         assert (e.desired_goal == e.desired_goal[0]).all()
     assert not np.allclose(a.desired_goal[0], b.desired_goal[0])  # two envs, two goals
+    trainer.close()
+
+
+@pytest.mark.parametrize("vector_env", ["sync", "async"])
+def test_recorded_episodes_are_what_each_env_did(vector_env):
+    """Replaying an episode's actions in a fresh env from the same seed gives back its states and goals: nothing is
+    lost or overwritten between the vector env's arrays and the episode (they are reused from step to step)."""
+    trainer = trainer_for(["env=fetch_reach"])
+    venv = make_vector_env(trainer.task, 2, vector_env, seed=7)
+    episodes = collect_episodes(venv, trainer.agent, trainer.task, 2, explore=True)
+    venv.close()
+    for i, episode in enumerate(episodes):
+        env = trainer.task.make()
+        env.reset(seed=7 + i)  # the vector env's reset at construction
+        obs, _ = env.reset()
+        states, achieved = [obs["observation"]], [obs["achieved_goal"]]
+        for action in episode.action:
+            np.testing.assert_array_equal(obs["desired_goal"].astype(np.float32), episode.desired_goal[len(states) - 1])
+            obs, *_ = env.step(action)
+            states.append(obs["observation"]), achieved.append(obs["achieved_goal"])
+        np.testing.assert_array_equal(np.asarray(states, np.float32), episode.observation)
+        np.testing.assert_array_equal(np.asarray(achieved, np.float32), episode.achieved_goal)
+        assert np.abs(np.diff(episode.observation, axis=0)).max() > 0
     trainer.close()
 
 
