@@ -8,8 +8,8 @@ Everything runs with one torch thread. Sections:
 1. env steps/s of whole training runs (FetchPush, paper schedule: cycles of 2 episodes then 40 batches of 256,
    3x256 nets, 10 test episodes per epoch) for herlab and for plain SB3 DDPG/TD3 + HerReplayBuffer (future, k=4)
    configured the same (SB3 evaluates through EvalCallback at the same points); herlab with per and hgr; herlab
-   with n_envs = 1, 2, 4 (4 episodes per cycle, subprocess envs). Runs are interleaved over rounds so machine
-   drift cancels; the table shows the median over rounds.
+   with n_envs = 1, 2, 4 (4 episodes per cycle, subprocess envs). Each run has a fresh process to itself; runs
+   are interleaved over rounds so machine drift cancels; the table shows the median over rounds.
 2. The cost of one gradient update (DDPG, batch 256): herlab, SB3, and a minimal PyTorch loop of the same networks
    (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes.
 3. 4 tiny-budget runs through the joblib launcher with 2 jobs vs one after another.
@@ -399,15 +399,8 @@ def cycle_breakdown(epochs: int, cycles: int) -> dict:
     return {"parts": parts, "wall_ms": wall / n, "env_step_ms": s["env_step"] / n}
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--quick", action="store_true", help="1 epoch x 10 cycles per run, 1 round")
-    parser.add_argument("--rounds", type=int, default=None)
-    args = parser.parse_args()
-    th.set_num_threads(1)
-    epochs, cycles = (1, 10) if args.quick else (2, 50)
-    rounds = args.rounds or (1 if args.quick else 2)
-
+def whole_runs(epochs: int, cycles: int) -> dict:
+    """The whole training runs of section 1: table row -> function returning env steps/s."""
     runs = {
         "herlab ddpg+her": lambda: herlab_steps_per_s(schedule(epochs, cycles)),
         "sb3 ddpg+her": lambda: sb3_steps_per_s("ddpg", epochs, cycles),
@@ -426,14 +419,45 @@ def main() -> None:
                 schedule(epochs, cycles, episodes=4) + [f"n_envs={n}", f"vector_env={'async' if n > 1 else 'sync'}"]
             )
         )
-    # One short run of each first, so that one-time imports (torch._dynamo comes with the first Adam) and caches
-    # are not charged to whichever run comes first.
-    herlab_steps_per_s(schedule(1, 1))
-    sb3_steps_per_s("ddpg", 1, 1)
-    rates = {name: [] for name in runs}
+    return runs
+
+
+def run_alone(name: str, epochs: int, cycles: int) -> None:
+    """Child process of :func:`isolated`: one short run of the same kind first, so that one-time imports
+    (torch._dynamo comes with the first Adam) and caches are not charged to the timed run; then the timed run."""
+    th.set_num_threads(1)
+    whole_runs(1, 1)[name]()
+    print(json.dumps(whole_runs(epochs, cycles)[name]()))
+
+
+def isolated(name: str, epochs: int, cycles: int) -> float:
+    """env steps/s of one whole run in a fresh process. In one long process, later runs inherit what earlier ones
+    left behind (heap, caches) and SB3's runs slowed more than herlab's (117 against 135 env steps/s), which
+    flattered herlab; a process per run shares nothing."""
+    command = [sys.executable, __file__, "--run", name, "--epochs", str(epochs), "--cycles", str(cycles)]
+    out = subprocess.run(command, cwd=REPO, check=True, capture_output=True, text=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true", help="1 epoch x 10 cycles per run, 1 round")
+    parser.add_argument("--rounds", type=int, default=None)
+    parser.add_argument("--run", help=argparse.SUPPRESS)  # internal: one whole run, in the child of isolated()
+    parser.add_argument("--epochs", type=int, help=argparse.SUPPRESS)
+    parser.add_argument("--cycles", type=int, help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.run:
+        return run_alone(args.run, args.epochs, args.cycles)
+    th.set_num_threads(1)
+    epochs, cycles = (1, 10) if args.quick else (2, 50)
+    rounds = args.rounds or (1 if args.quick else 2)
+
+    names = list(whole_runs(epochs, cycles))
+    rates = {name: [] for name in names}
     for r in range(rounds):
-        for name, run in runs.items():
-            rates[name].append(run())
+        for name in names:
+            rates[name].append(isolated(name, epochs, cycles))
             print(f"  round {r + 1}/{rounds}: {name}: {rates[name][-1]:.1f} env steps/s", flush=True)
     median = {name: statistics.median(v) for name, v in rates.items()}
 
@@ -484,6 +508,8 @@ def main() -> None:
           f"{breakdown['wall_ms']:.0f} ms per cycle: {speedup:.2f}x herlab, "
           f"{speedup * median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}x SB3")
 
+    per_round = ", ".join(f"{h / b:.2f}" for h, b in zip(rates["herlab ddpg+her"], rates["sb3 ddpg+her"]))
+    print(f"\nherlab/sb3 ddpg+her per round: {per_round}")
     print(f"\nherlab/sb3 env-steps ratio: {median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}")
 
 
