@@ -431,9 +431,9 @@ def run_alone(name: str, epochs: int, cycles: int) -> None:
 
 
 def isolated(name: str, epochs: int, cycles: int) -> float:
-    """env steps/s of one whole run in a fresh process. In one long process, later runs inherit what earlier ones
-    left behind (heap, caches) and SB3's runs slowed more than herlab's (117 against 135 env steps/s), which
-    flattered herlab; a process per run shares nothing."""
+    """env steps/s of one whole run in a fresh process. When all runs shared one long process, SB3's runs there
+    were slower than alone (112-123 against 130-137 env steps/s) and herlab's less so, which flattered herlab; a
+    process per run shares nothing."""
     command = [sys.executable, __file__, "--run", name, "--epochs", str(epochs), "--cycles", str(cycles)]
     out = subprocess.run(command, cwd=REPO, check=True, capture_output=True, text=True)
     return float(out.stdout.strip().splitlines()[-1])
