@@ -126,7 +126,7 @@ class NumpyMLP:
     Acting runs the policy on one row per env at every env step, where torch's per-op dispatch costs more than the
     arithmetic: inside a FetchPush run, 0.145 ms per step through SB3's actor against 0.046 ms here. The arrays are
     views of the parameters, so optimizer steps and in-place loads show through at once; they are rebuilt whenever
-    a parameter's storage is replaced.
+    a parameter or its storage is replaced.
     """
 
     ACTIVATIONS = {th.nn.ReLU: lambda h: np.maximum(h, 0.0, out=h), th.nn.Tanh: np.tanh}
@@ -136,7 +136,7 @@ class NumpyMLP:
             if not isinstance(layer, th.nn.Linear) and type(layer) not in self.ACTIVATIONS:
                 raise TypeError(f"NumpyMLP runs Linear, ReLU and Tanh layers, not {type(layer).__name__}")
         self.net = net
-        self.parameters = list(net.parameters())
+        self.linears = [layer for layer in net if isinstance(layer, th.nn.Linear)]
         self._storage: list = []
         self._layers: list = []
 
@@ -146,7 +146,8 @@ class NumpyMLP:
         return lambda h: h @ weight_t + bias  # y = x W^T + b
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        storage = [p.data_ptr() for p in self.parameters]
+        # read through the layers each call, so that a replaced parameter object is noticed as well as new storage
+        storage = [p.data_ptr() for layer in self.linears for p in (layer.weight, layer.bias)]
         if storage != self._storage:
             self._storage = storage
             self._layers = [

@@ -213,6 +213,8 @@ def test_acting_policy_follows_the_networks_through_updates_loads_and_new_storag
     layer = agent.model.acting_network()[0]
     layer.weight.data = layer.weight.data * 2.0  # new storage: the numpy views must be rebuilt
     check()
+    layer.bias = th.nn.Parameter(layer.bias.detach() + 1.0)  # a new parameter object
+    check()
 
 
 def test_acting_policy_refuses_layers_it_cannot_run():
