@@ -115,7 +115,8 @@ def collect_episodes(venv: gym.vector.VectorEnv, agent: GoalAgent, task: GoalTas
             observation[:, t + 1], achieved[:, t + 1] = obs["observation"], obs["achieved_goal"]
             length[recording] = t + 1
             ended = np.logical_or(terminated, truncated)
-            success[recording & ended] = np.asarray(info["is_success"], dtype=bool)[recording & ended]
+            finished = recording & ended  # recorded episodes that end at this step
+            success[finished] = np.asarray(info["is_success"], dtype=bool)[finished]
             recording &= ~ended
             if not recording.any():
                 break
