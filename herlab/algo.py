@@ -18,8 +18,9 @@ the updates (uniform, her) has its whole cycle of batches drawn first and their 
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, fields
-from typing import Callable, Dict, Iterator, Optional, Sequence, Tuple
+from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 
 import numpy as np
 import torch as th
@@ -28,6 +29,7 @@ from stable_baselines3 import DDPG, DQN, TD3
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import polyak_update
+from torch.optim.adam import adam
 
 from herlab.buffer import Episode, GoalBatch, ReplayBuffer
 from herlab.config import AlgoConfig, ConfigError
@@ -163,7 +165,56 @@ class NumpyMLP:
 def matmul_precision(precision: str):
     """``float32``: plain fp32. ``bfloat16``: autocast the networks' matmuls to bfloat16 (weights, optimizer state
     and losses stay fp32); on CPUs with AMX this makes the matmuls several times faster."""
-    return th.autocast("cpu", dtype=th.bfloat16, enabled=precision == "bfloat16")
+    if precision == "bfloat16":
+        return th.autocast("cpu", dtype=th.bfloat16)
+    return contextlib.nullcontext()
+
+
+def adam_step(optimizer: th.optim.Adam) -> None:
+    """``optimizer.step()``, computed by torch's functional ``adam`` from the optimizer's own groups and state.
+
+    ``Optimizer.step`` spends about 45 us a call on bookkeeping herlab needs none of (hooks, profiler records,
+    re-checking every parameter's state); a gradient step makes two calls. The first step, which creates the
+    state, goes through ``optimizer.step()`` itself.
+    """
+    for group in optimizer.param_groups:
+        params = [p for p in group["params"] if p.grad is not None]
+        states = [optimizer.state.get(p) for p in params]
+        if not all(states):
+            optimizer.step()
+            return
+    for group in optimizer.param_groups:
+        params = [p for p in group["params"] if p.grad is not None]
+        states = [optimizer.state[p] for p in params]
+        beta1, beta2 = group["betas"]
+        # decoupled_weight_decay is AdamW's switch, a keyword only newer torch versions have
+        decoupled = {"decoupled_weight_decay": True} if group.get("decoupled_weight_decay") else {}
+        with th.set_grad_enabled(group["differentiable"]):  # as step() does: the update is not part of a graph
+            adam(
+                params,
+                [p.grad for p in params],
+                [s["exp_avg"] for s in states],
+                [s["exp_avg_sq"] for s in states],
+                [s["max_exp_avg_sq"] for s in states] if group["amsgrad"] else [],
+                [s["step"] for s in states],
+                foreach=group["foreach"],
+                capturable=group["capturable"],
+                differentiable=group["differentiable"],
+                fused=group["fused"],
+                amsgrad=group["amsgrad"],
+                beta1=beta1,
+                beta2=beta2,
+                lr=group["lr"],
+                weight_decay=group["weight_decay"],
+                eps=group["eps"],
+                maximize=group["maximize"],
+                **decoupled,
+            )
+
+
+def mean_of(values: Sequence[th.Tensor]) -> float:
+    """The mean of a train() call's per-step scalars, read out once instead of one ``.item()`` per step."""
+    return float(th.stack(values).double().mean()) if values else float("nan")
 
 
 # Rows per target pass. Measured on one thread (3x256 nets, per 256 rows): 2.0 ms in passes of 256 rows, 1.6 ms in
@@ -205,59 +256,78 @@ class ReplayTargets:
 
 
 class GoalConditionedTrain(ReplayTargets):
-    """``train()`` shared by DDPG and TD3 (SB3's DDPG is a TD3 with one critic, no smoothing, no delay)."""
+    """``train()`` shared by DDPG and TD3 (SB3's DDPG is a TD3 with one critic, no smoothing, no delay).
+
+    herlab's input is already one flat vector, so the networks inside SB3's actor and critic are called directly
+    (``actor.mu``, ``critic.q_networks``), without the Flatten feature extractor SB3 runs around them: the same
+    numbers, fewer ops per step.
+    """
 
     action_l2: float
 
+    @staticmethod
+    def q_values(critic, observation: th.Tensor, action: th.Tensor) -> List[th.Tensor]:
+        """Q_i(s, a) of each of ``critic``'s Q-networks (one for DDPG, two for TD3), each (B, 1)."""
+        state_action = th.cat([observation, action], dim=1)
+        return [q_network(state_action).float() for q_network in critic.q_networks]
+
     def td_target(self, data: LearnerBatch) -> th.Tensor:
         with th.no_grad(), matmul_precision(self.precision):
-            next_action = self.actor_target(data.next_observation).float()
+            next_action = self.actor_target.mu(data.next_observation).float()
             if self.target_policy_noise > 0:  # TD3's target policy smoothing
                 smoothing = th.randn_like(next_action) * self.target_policy_noise
                 smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
                 next_action = (next_action + smoothing).clamp(-1.0, 1.0)
-            next_q = th.cat(self.critic_target(data.next_observation, next_action), dim=1).float()
+            next_q = th.cat(self.q_values(self.critic_target, data.next_observation, next_action), dim=1)
             next_q = next_q.min(dim=1, keepdim=True).values  # one critic (DDPG) or clipped double Q (TD3)
             # Seed 001 eq. (1): y = r + gamma * Q'(s', mu'(s')), cut at terminal transitions.
             return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
         self.policy.set_training_mode(True)
+        critic_weights = list(self.critic.parameters())
+        prioritized = self.replay_buffer.prioritized
         critic_losses, actor_losses, q_means = [], [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
             with matmul_precision(self.precision):
-                current_q = [q.float() for q in self.critic(data.observation, data.action)]
+                current_q = self.q_values(self.critic, data.observation, data.action)
             td_errors = [q - target_q for q in current_q]
-            # IS-weighted squared TD error, summed over the critics (weights are ones without prioritization).
-            critic_loss = sum((data.weight * delta.pow(2)).mean() for delta in td_errors)
+            # IS-weighted squared TD error, summed over the critics (without prioritization every weight is 1).
+            squared = [delta.pow(2) for delta in td_errors]
+            if prioritized:
+                squared = [data.weight * s for s in squared]
+            per_critic = [s.mean() for s in squared]
+            critic_loss = sum(per_critic[1:], per_critic[0])
             self.critic.optimizer.zero_grad()
             critic_loss.backward()
-            self.critic.optimizer.step()
-            if self.replay_buffer.prioritized:  # they get the mean |delta| over the critics
+            adam_step(self.critic.optimizer)
+            if prioritized:  # they get the mean |delta| over the critics
                 abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
                 self.replay_buffer.update_priorities(batch, abs_td.detach().numpy())
-            critic_losses.append(critic_loss.item())
-            q_means.append(current_q[0].mean().item())
+            critic_losses.append(critic_loss.detach())
+            q_means.append(current_q[0].detach().mean())
 
             if self._n_updates % self.policy_delay == 0:
                 # The actor's gradient flows through the critic, but the critic's own weights need none: freezing
                 # them spares the weight-gradient matmuls of that backward pass.
-                self.critic.requires_grad_(False)
+                for weight in critic_weights:
+                    weight.requires_grad_(False)
                 with matmul_precision(self.precision):
-                    policy_action = self.actor(data.observation)
+                    policy_action = self.actor.mu(data.observation).float()
                     # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
-                    actor_loss = -self.critic.q1_forward(data.observation, policy_action).float().mean()
-                actor_loss = actor_loss + self.action_l2 * policy_action.float().pow(2).mean()
+                    q1 = self.critic.q_networks[0](th.cat([data.observation, policy_action], dim=1)).float()
+                actor_loss = -q1.mean() + self.action_l2 * policy_action.pow(2).mean()
                 self.actor.optimizer.zero_grad()
                 actor_loss.backward()
-                self.actor.optimizer.step()
-                self.critic.requires_grad_(True)
-                actor_losses.append(actor_loss.item())
+                adam_step(self.actor.optimizer)
+                for weight in critic_weights:
+                    weight.requires_grad_(True)
+                actor_losses.append(actor_loss.detach())
         return TrainStats(
-            critic_loss=float(np.mean(critic_losses)) if critic_losses else float("nan"),
-            actor_loss=float(np.mean(actor_losses)) if actor_losses else None,
-            q_mean=float(np.mean(q_means)) if q_means else float("nan"),
+            critic_loss=mean_of(critic_losses),
+            actor_loss=mean_of(actor_losses) if actor_losses else None,
+            q_mean=mean_of(q_means),
         )
 
     def update_targets(self) -> None:
@@ -282,31 +352,29 @@ class HerlabDQN(ReplayTargets, DQN):
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
         with th.no_grad(), matmul_precision(self.precision):
-            next_q = self.q_net_target(data.next_observation).float().max(dim=1, keepdim=True).values
+            next_q = self.q_net_target.q_net(data.next_observation).float().max(dim=1, keepdim=True).values
             return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
         self.policy.set_training_mode(True)
+        prioritized = self.replay_buffer.prioritized
         losses, q_means = [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            with matmul_precision(self.precision):
-                current_q = self.q_net(data.observation).float().gather(1, data.action.long())
+            with matmul_precision(self.precision):  # SB3's Q-network without its Flatten feature extractor
+                current_q = self.q_net.q_net(data.observation).float().gather(1, data.action.long())
             delta = current_q - target_q
-            loss = (data.weight * delta.pow(2)).mean()
+            squared = data.weight * delta.pow(2) if prioritized else delta.pow(2)
+            loss = squared.mean()
             self.policy.optimizer.zero_grad()
             loss.backward()
             th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
-            self.policy.optimizer.step()
-            if self.replay_buffer.prioritized:
+            adam_step(self.policy.optimizer)
+            if prioritized:
                 self.replay_buffer.update_priorities(batch, delta.detach().abs().squeeze(1).numpy())
-            losses.append(loss.item())
-            q_means.append(current_q.mean().item())
-        return TrainStats(
-            critic_loss=float(np.mean(losses)) if losses else float("nan"),
-            actor_loss=None,
-            q_mean=float(np.mean(q_means)) if q_means else float("nan"),
-        )
+            losses.append(loss.detach())
+            q_means.append(current_q.detach().mean())
+        return TrainStats(critic_loss=mean_of(losses), actor_loss=None, q_mean=mean_of(q_means))
 
     def update_targets(self) -> None:
         polyak_update(self.q_net.parameters(), self.q_net_target.parameters(), self.tau)

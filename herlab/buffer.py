@@ -120,6 +120,7 @@ class ReplayBuffer:
         self.next_slot = 0
         self.n_episodes = 0  # stored (<= n_slots)
         self.n_transitions = 0  # stored
+        self._ends: Optional[np.ndarray] = None  # cumsum(lengths), kept until lengths change
 
     # -- storing -----------------------------------------------------------------------------------------------
 
@@ -135,6 +136,7 @@ class ReplayBuffer:
         self.desired_goal[slot, :L] = episode.desired_goal
         self.action[slot, :L] = episode.action.reshape(L, -1)
         self.lengths[slot] = L
+        self._ends = None
         self.next_slot = (slot + 1) % self.n_slots
         self.n_episodes = min(self.n_episodes + 1, self.n_slots)
         self._on_episode_added(slot)
@@ -153,7 +155,9 @@ class ReplayBuffer:
         """``n`` transitions drawn uniformly from all stored ones: (episode slot, step) arrays."""
         self.require_transitions()
         flat = self.rng.integers(0, self.n_transitions, size=n)
-        ends = np.cumsum(self.lengths)  # empty slots have length 0 and are never drawn
+        if self._ends is None:  # a sum over every slot: once per change of the stored episodes, not per draw
+            self._ends = np.cumsum(self.lengths)  # empty slots have length 0 and are never drawn
+        ends = self._ends
         ep = np.searchsorted(ends, flat, side="right")
         t = flat - (ends[ep] - self.lengths[ep])
         return ep, t
@@ -221,6 +225,7 @@ class ReplayBuffer:
             getattr(self, name)[:used] = state[name]
         for name in self.state_fields:
             setattr(self, name, copy.deepcopy(state[name]))
+        self._ends = None
 
 
 def relabel_probability(k: int) -> float:

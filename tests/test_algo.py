@@ -220,3 +220,103 @@ def test_acting_policy_follows_the_networks_through_updates_loads_and_new_storag
 def test_acting_policy_refuses_layers_it_cannot_run():
     with pytest.raises(TypeError, match="Linear, ReLU and Tanh layers, not ELU"):
         herlab.algo.NumpyMLP(th.nn.Sequential(th.nn.Linear(2, 2), th.nn.ELU()))
+
+
+def reference_train(model, n_batches: int, batch_size: int) -> None:
+    """The seeds' DDPG/TD3/DQN updates written plainly with SB3's own forward calls and ``optimizer.step()``, one
+    batch at a time: what herlab's leaner ``train()`` must reproduce exactly."""
+    for _ in range(n_batches):
+        data = herlab.algo.to_tensors([model.replay_buffer.sample(batch_size)], model.normalizer)
+        model._n_updates += 1
+        with th.no_grad():
+            if isinstance(model, HerlabDQN):
+                next_q = model.q_net_target(data.next_observation).max(dim=1, keepdim=True).values
+            else:
+                next_action = model.actor_target(data.next_observation)
+                if model.target_policy_noise > 0:
+                    noise = (th.randn_like(next_action) * model.target_policy_noise).clamp(
+                        -model.target_noise_clip, model.target_noise_clip)
+                    next_action = (next_action + noise).clamp(-1.0, 1.0)
+                next_q = th.cat(model.critic_target(data.next_observation, next_action), dim=1)
+                next_q = next_q.min(dim=1, keepdim=True).values
+            target = (data.reward + (1.0 - data.done) * model.gamma * next_q).clamp(*model.target_bounds)
+        if isinstance(model, HerlabDQN):
+            current = [model.q_net(data.observation).gather(1, data.action.long())]
+        else:
+            current = model.critic(data.observation, data.action)
+        loss = sum((data.weight * (q - target).pow(2)).mean() for q in current)
+        optimizer = model.policy.optimizer if isinstance(model, HerlabDQN) else model.critic.optimizer
+        optimizer.zero_grad()
+        loss.backward()
+        if isinstance(model, HerlabDQN):
+            th.nn.utils.clip_grad_norm_(model.policy.parameters(), model.max_grad_norm)
+        optimizer.step()
+        if not isinstance(model, HerlabDQN) and model._n_updates % model.policy_delay == 0:
+            action = model.actor(data.observation)
+            actor_loss = -model.critic.q1_forward(data.observation, action).mean()
+            actor_loss = actor_loss + model.action_l2 * action.pow(2).mean()
+            model.actor.optimizer.zero_grad()
+            actor_loss.backward()
+            model.actor.optimizer.step()
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+@pytest.mark.parametrize("prioritized", [False, True])
+def test_train_is_the_plain_update_through_sb3s_networks_exactly(algo, prioritized, monkeypatch):
+    """herlab's train() skips SB3's feature extractors and Optimizer.step's bookkeeping; the parameters, Adam
+    state and draws must still be bit for bit those of the plain update (IS weights random when prioritized)."""
+    monkeypatch.setattr(herlab.algo, "TARGET_PASS_ROWS", 32)  # one target pass per batch, as the reference does
+    ends = {}
+    for label in ("herlab", "reference"):
+        agent, buffer = agent_for(algo)
+        buffer.prioritized = prioritized
+        if prioritized:
+            buffer.forced_weight = np.random.default_rng(3).uniform(0.1, 1.0, 32).astype(np.float32)
+        th.manual_seed(0)  # TD3's target smoothing noise
+        if label == "herlab":
+            agent.train(n_batches=5, batch_size=32)
+        else:
+            reference_train(agent.model, 5, 32)
+        optimizers = agent._optimizers()
+        ends[label] = (
+            [p.detach().clone() for p in agent.model.policy.parameters()],
+            [s for name in sorted(optimizers) for s in optimizers[name].state_dict()["state"].values()],
+            buffer.rng.bit_generator.state,
+        )
+    (params, states, rng), (ref_params, ref_states, ref_rng) = ends["herlab"], ends["reference"]
+    assert rng == ref_rng
+    assert all(th.equal(a, b) for a, b in zip(params, ref_params))
+    assert len(states) == len(ref_states) > 0
+    for state, ref in zip(states, ref_states):
+        assert state.keys() == ref.keys() and all(th.equal(state[k], ref[k]) for k in state)
+
+
+@pytest.mark.parametrize(
+    "optimizer_class, options",
+    [
+        (th.optim.Adam, dict(fused=True)),
+        (th.optim.Adam, dict(foreach=True, amsgrad=True, weight_decay=0.01)),
+        (th.optim.Adam, dict(foreach=False, maximize=True)),
+        (th.optim.AdamW, dict(weight_decay=0.1)),
+    ],
+)
+def test_adam_step_is_optimizer_step(optimizer_class, options):
+    """adam_step() must leave parameters and optimizer state exactly where optimizer.step() does, from the first
+    step (which creates the state) on, for two parameter groups and a parameter without a gradient."""
+    runs = []
+    for use_adam_step in (False, True):
+        th.manual_seed(0)
+        net = th.nn.Sequential(th.nn.Linear(4, 8), th.nn.ReLU(), th.nn.Linear(8, 2))
+        idle = th.nn.Parameter(th.ones(3))
+        groups = [{"params": net[0].parameters()}, {"params": [*net[2].parameters(), idle], "lr": 0.01}]
+        optimizer = optimizer_class(groups, lr=1e-3, **options)
+        for step in range(4):
+            optimizer.zero_grad()
+            net(th.randn(16, 4)).pow(2).mean().backward()
+            herlab.algo.adam_step(optimizer) if use_adam_step else optimizer.step()
+        runs.append(([p.detach().clone() for p in [*net.parameters(), idle]], optimizer.state_dict()["state"]))
+    (params, state), (ref_params, ref_state) = runs
+    assert all(th.equal(a, b) for a, b in zip(params, ref_params))
+    assert state.keys() == ref_state.keys() and len(state) == 4  # idle never stepped, so it has no state
+    for key in state:
+        assert all(th.equal(state[key][k], ref_state[key][k]) for k in state[key])

@@ -95,6 +95,29 @@ def test_sampling_is_uniform_over_transitions_with_unequal_lengths():
     assert stats.chisquare(counts, f_exp=[10_000, 40_000]).pvalue > 1e-3
 
 
+def test_sampling_follows_the_stored_episodes_as_they_change():
+    """Draws must follow every change of the stored episodes (sampling keeps their cumulative lengths between
+    changes): a new episode, a short episode over a long one, and a state loaded into another buffer."""
+    task = line_task(L)
+    buffer = build_buffer(BufferConfig(name="uniform", size=2 * L), task, "future", 0, np.random.default_rng(0))
+    buffer.add_episode(line_episode(L, offset=0.0))
+    assert set(buffer.sample(500).episode.tolist()) == {0}
+    buffer.add_episode(line_episode(L, offset=10.0))
+    assert set(buffer.sample(500).episode.tolist()) == {0, 1}
+    buffer.add_episode(line_episode(1, offset=20.0))  # over slot 0: 1 of 6 transitions now
+    for source in (buffer, None):
+        if source is None:  # the same state in a fresh buffer that had sampled its own episodes before
+            other = build_buffer(BufferConfig(name="uniform", size=2 * L), task, "future", 0, np.random.default_rng(1))
+            other.add_episode(line_episode(L, offset=30.0))
+            other.sample(10)
+            other.load_state_dict(buffer.state_dict())
+            source = other
+        batch = source.sample(30_000)
+        short = batch.episode == 0
+        assert (batch.t[short] == 0).all() and (batch.observation[short, 0] == 20.0).all()
+        assert abs(short.mean() - 1 / 6) < 0.01
+
+
 def test_empty_buffer_and_bad_episode_are_refused():
     buffer = build_buffer(BufferConfig(name="her", size=100), line_task(L), "future", 4,
                           np.random.default_rng(0))
