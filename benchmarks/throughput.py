@@ -11,7 +11,8 @@ Everything runs with one torch thread. Sections:
    with n_envs = 1, 2, 4 (4 episodes per cycle, subprocess envs). Each run has a fresh process to itself; runs
    are interleaved over rounds so machine drift cancels; the table shows the median over rounds.
 2. The cost of one gradient update (DDPG, batch 256): herlab, SB3, and a minimal PyTorch loop of the same networks
-   (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes.
+   (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes; the same with 3x8
+   nets, where what is measured is each implementation's own cost per step.
 3. 4 tiny-budget runs through the joblib launcher with 2 jobs vs one after another.
 4. Peak memory of a process holding a full 1e6-transition buffer (her, per, hgr) and training from it.
 5. Where a herlab DDPG+HER cycle's time goes (the functions doing each part are timed during one run), and the
@@ -100,12 +101,15 @@ def sb3_steps_per_s(algo: str, epochs: int, cycles: int) -> float:
     return steps / (time.perf_counter() - start)
 
 
-def update_costs(n: int) -> dict:
-    """ms per DDPG gradient update (batch 256): herlab, SB3, minimal PyTorch; and the FLOP-bound time."""
+def update_costs(n: int, width: int = 256) -> dict:
+    """ms per DDPG gradient update (batch 256, 3 hidden layers of ``width``): herlab, SB3, minimal PyTorch; and, for
+    the paper's width 256, the FLOP-bound time. With narrow layers the matmuls cost next to nothing, so what is
+    left is each implementation's own cost per step: Python, op dispatch, autograd, the optimizer's bookkeeping."""
     from herlab.trainer import Trainer
 
     out = {}
-    trainer = Trainer(herlab_config(schedule(1, 1) + ["budget.batches_per_cycle=0"]))
+    arch = f"algo.net_arch=[{width},{width},{width}]"
+    trainer = Trainer(herlab_config(schedule(1, 1) + ["budget.batches_per_cycle=0", arch]))
     for _ in range(4):
         trainer.run_epoch()
     trainer.agent.train(5, 256)
@@ -122,15 +126,16 @@ def update_costs(n: int) -> dict:
     model = DDPG("MultiInputPolicy", env, buffer_size=100_000, batch_size=256, learning_starts=0, tau=0.05,
                  gamma=0.98, train_freq=(2, "episode"), gradient_steps=0, replay_buffer_class=HerReplayBuffer,
                  replay_buffer_kwargs=dict(n_sampled_goal=4, goal_selection_strategy="future"),
-                 policy_kwargs=dict(net_arch=[256, 256, 256]), device="cpu", verbose=0)
+                 policy_kwargs=dict(net_arch=[width] * 3), device="cpu", verbose=0)
     model.learn(total_timesteps=400)
     model.train(gradient_steps=5, batch_size=256)
     start = time.perf_counter()
     model.train(gradient_steps=n, batch_size=256)
     out["sb3"] = (time.perf_counter() - start) / n * 1000
 
-    out["pytorch"], flops = minimal_ddpg_update(n)
-    out["flop_bound"] = flops / matmul_flops_per_s() * 1000
+    out["pytorch"], flops = minimal_ddpg_update(n, width)
+    if width == 256:  # the matmul benchmark is of 256-wide layers
+        out["flop_bound"] = flops / matmul_flops_per_s() * 1000
     return out
 
 
@@ -146,20 +151,21 @@ def mlp(sizes, out_act=None):
 
 
 class MinimalDDPG:
-    """The DDPG update written as plainly as PyTorch allows: 3x256 actor and critic, fused Adam, target clipped to
-    [-50, 0], action L2 1.0, the critic frozen during the actor's backward pass."""
+    """The DDPG update written as plainly as PyTorch allows: 3x256 actor and critic (3x``width``), fused Adam,
+    target clipped to [-50, 0], action L2 1.0, the critic frozen during the actor's backward pass."""
 
-    def __init__(self, obs_dim: int = 25 + 3, act_dim: int = 4) -> None:
-        self.actor, self.critic = self.nets(obs_dim, act_dim)
-        self.actor_target, self.critic_target = self.nets(obs_dim, act_dim)
+    def __init__(self, obs_dim: int = 25 + 3, act_dim: int = 4, width: int = 256) -> None:
+        self.actor, self.critic = self.nets(obs_dim, act_dim, width)
+        self.actor_target, self.critic_target = self.nets(obs_dim, act_dim, width)
         self.actor_target.load_state_dict(self.actor.state_dict())
         self.critic_target.load_state_dict(self.critic.state_dict())
         self.actor_opt = th.optim.Adam(self.actor.parameters(), 1e-3, fused=True)
         self.critic_opt = th.optim.Adam(self.critic.parameters(), 1e-3, fused=True)
 
     @staticmethod
-    def nets(obs_dim, act_dim):
-        return mlp([obs_dim, 256, 256, 256, act_dim], th.nn.Tanh()), mlp([obs_dim + act_dim, 256, 256, 256, 1])
+    def nets(obs_dim, act_dim, width):
+        hidden = [width] * 3
+        return mlp([obs_dim, *hidden, act_dim], th.nn.Tanh()), mlp([obs_dim + act_dim, *hidden, 1])
 
     def step(self, s, a, r, s2) -> None:
         with th.no_grad():
@@ -182,10 +188,10 @@ class MinimalDDPG:
             th._foreach_lerp_(list(target.parameters()), list(net.parameters()), tau)
 
 
-def minimal_ddpg_update(n: int):
+def minimal_ddpg_update(n: int, width: int = 256):
     """ms per update of :class:`MinimalDDPG` on a fixed batch of 256, and the update's matmul FLOPs."""
     obs_dim, act_dim, batch = 25 + 3, 4, 256
-    learner = MinimalDDPG(obs_dim, act_dim)
+    learner = MinimalDDPG(obs_dim, act_dim, width)
     s, s2 = th.randn(batch, obs_dim), th.randn(batch, obs_dim)
     a, r = th.rand(batch, act_dim) * 2 - 1, -th.rand(batch, 1).round()
     for _ in range(5):
@@ -198,7 +204,8 @@ def minimal_ddpg_update(n: int):
     def forward_flops(sizes):
         return sum(2 * batch * i * o for i, o in zip(sizes[:-1], sizes[1:]))
 
-    fa, fc = forward_flops([obs_dim, 256, 256, 256, act_dim]), forward_flops([obs_dim + act_dim, 256, 256, 256, 1])
+    hidden = [width] * 3
+    fa, fc = forward_flops([obs_dim, *hidden, act_dim]), forward_flops([obs_dim + act_dim, *hidden, 1])
     # target: actor' + critic' forward; critic: forward + backward (2x); actor: actor and critic forward, backward
     # through the actor (2x) and through the critic's inputs only (1x, its weights are frozen).
     flops = (fa + fc) + 3 * fc + 3 * fa + 2 * fc
@@ -472,12 +479,16 @@ def main() -> None:
         print(f"| {name} | {value:.1f} | {ratio} |")
 
     costs = update_costs(200 if not args.quick else 50)
-    print("\n## one DDPG gradient update, batch 256, 3x256 nets, 1 torch thread\n")
-    print("| implementation | ms per update | ratio to herlab |")
-    print("| --- | ---: | ---: |")
+    narrow = update_costs(400 if not args.quick else 100, width=8)
+    print("\n## one DDPG gradient update, batch 256, 1 torch thread\n")
+    print("3x8 nets: the matmuls cost next to nothing, so this is each implementation's own cost per step (herlab's "
+          "includes drawing the batch and its share of the target passes; the minimal loop reuses one batch)\n")
+    print("| implementation | ms, 3x256 nets | ratio to herlab | ms, 3x8 nets | ratio to herlab |")
+    print("| --- | ---: | ---: | ---: | ---: |")
     for name, label in (("herlab", "herlab"), ("sb3", "SB3"), ("pytorch", "minimal PyTorch loop"),
                         ("flop_bound", "FLOP bound (matmul benchmark)")):
-        print(f"| {label} | {costs[name]:.2f} | {costs[name] / costs['herlab']:.2f}x |")
+        small = f"{narrow[name]:.2f} | {narrow[name] / narrow['herlab']:.2f}x" if name in narrow else "— | —"
+        print(f"| {label} | {costs[name]:.2f} | {costs[name] / costs['herlab']:.2f}x | {small} |")
 
     walls = joblib_speedup()
     print(f"\n## 4 runs of `{' '.join(JOBLIB_RUN)}`\n")
