@@ -177,15 +177,15 @@ def adam_step(optimizer: th.optim.Adam) -> None:
     re-checking every parameter's state); a gradient step makes two calls. The first step, which creates the
     state, goes through ``optimizer.step()`` itself.
     """
+    groups = []
     for group in optimizer.param_groups:
         params = [p for p in group["params"] if p.grad is not None]
         states = [optimizer.state.get(p) for p in params]
         if not all(states):
             optimizer.step()
             return
-    for group in optimizer.param_groups:
-        params = [p for p in group["params"] if p.grad is not None]
-        states = [optimizer.state[p] for p in params]
+        groups.append((group, params, states))
+    for group, params, states in groups:
         beta1, beta2 = group["betas"]
         # decoupled_weight_decay is AdamW's switch, a keyword only newer torch versions have
         decoupled = {"decoupled_weight_decay": True} if group.get("decoupled_weight_decay") else {}
@@ -266,10 +266,10 @@ class GoalConditionedTrain(ReplayTargets):
     action_l2: float
 
     @staticmethod
-    def q_values(critic, observation: th.Tensor, action: th.Tensor) -> List[th.Tensor]:
-        """Q_i(s, a) of each of ``critic``'s Q-networks (one for DDPG, two for TD3), each (B, 1)."""
+    def q_values(q_networks: Sequence[th.nn.Module], observation: th.Tensor, action: th.Tensor) -> List[th.Tensor]:
+        """Q_i(s, a) of each of ``q_networks`` (a critic's: one for DDPG, two for TD3), each (B, 1)."""
         state_action = th.cat([observation, action], dim=1)
-        return [q_network(state_action).float() for q_network in critic.q_networks]
+        return [q_network(state_action).float() for q_network in q_networks]
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
         with th.no_grad(), matmul_precision(self.precision):
@@ -278,7 +278,7 @@ class GoalConditionedTrain(ReplayTargets):
                 smoothing = th.randn_like(next_action) * self.target_policy_noise
                 smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
                 next_action = (next_action + smoothing).clamp(-1.0, 1.0)
-            next_q = th.cat(self.q_values(self.critic_target, data.next_observation, next_action), dim=1)
+            next_q = th.cat(self.q_values(self.critic_target.q_networks, data.next_observation, next_action), dim=1)
             next_q = next_q.min(dim=1, keepdim=True).values  # one critic (DDPG) or clipped double Q (TD3)
             # Seed 001 eq. (1): y = r + gamma * Q'(s', mu'(s')), cut at terminal transitions.
             return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
@@ -291,7 +291,7 @@ class GoalConditionedTrain(ReplayTargets):
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
             with matmul_precision(self.precision):
-                current_q = self.q_values(self.critic, data.observation, data.action)
+                current_q = self.q_values(self.critic.q_networks, data.observation, data.action)
             td_errors = [q - target_q for q in current_q]
             # IS-weighted squared TD error, summed over the critics (without prioritization every weight is 1).
             squared = [delta.pow(2) for delta in td_errors]
@@ -316,7 +316,7 @@ class GoalConditionedTrain(ReplayTargets):
                 with matmul_precision(self.precision):
                     policy_action = self.actor.mu(data.observation).float()
                     # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
-                    q1 = self.critic.q_networks[0](th.cat([data.observation, policy_action], dim=1)).float()
+                    (q1,) = self.q_values(self.critic.q_networks[:1], data.observation, policy_action)  # Q_1 only
                 actor_loss = -q1.mean() + self.action_l2 * policy_action.pow(2).mean()
                 self.actor.optimizer.zero_grad()
                 actor_loss.backward()
