@@ -1,4 +1,8 @@
-"""Finding run folders and reading what they wrote: ``metrics.csv``, ``.hydra/config.yaml`` and ``run.json``.
+"""Finding run folders and reading what they wrote: ``metrics.csv``, ``config.yaml`` and ``run.json``.
+
+A run's config is herlab's own copy, ``config.yaml`` in the run folder, written when the run starts. Hydra's
+``.hydra/config.yaml`` is read only when that copy is absent (runs from before herlab wrote one): Hydra rewrites it
+for every command started on the folder, also for a rerun of another config that herlab then refuses.
 
 The analysis reads only these files; it never imports the trainer.
 """
@@ -16,7 +20,7 @@ import yaml
 # Config keys every table shows, in this order; other keys appear only when they vary.
 STANDARD_KEYS = ("env", "algo", "buffer", "strategy", "k", "noise", "seed", "seeding")
 # Keys that never change a result: not columns, never a variant.
-IGNORED_KEYS = {"progress", "torch_threads"}
+IGNORED_KEYS = {"progress", "torch_threads", "restart"}
 GROUP_NAME_KEYS = {"env.name": "env", "algo.name": "algo", "buffer.name": "buffer", "strategy.name": "strategy",
                    "noise.name": "noise"}
 
@@ -46,13 +50,24 @@ class RunSet:
 
 
 def find_run_folders(paths: Sequence[Path]) -> List[Path]:
-    """Every folder under ``paths`` (or a path itself) that holds a Hydra-resolved config of a run."""
+    """Every folder under ``paths`` (or a path itself) that holds a run: its ``run.json``, Hydra's
+    ``.hydra/config.yaml``, or herlab's ``config.yaml`` beside a ``metrics.csv`` (alone, a ``config.yaml`` could be
+    any config file, such as herlab's own ``conf/config.yaml``)."""
     folders = set()
     for path in paths:
         path = Path(path)
-        for config in path.rglob(".hydra/config.yaml"):
-            folders.add(config.parent.parent)
+        folders.update(info.parent for info in path.rglob("run.json"))
+        folders.update(config.parent.parent for config in path.rglob(".hydra/config.yaml"))
+        folders.update(m.parent for m in path.rglob("metrics.csv") if (m.parent / "config.yaml").exists())
     return sorted(folders)
+
+
+def read_config(folder: Path) -> dict:
+    """The run's nested config: herlab's ``config.yaml``, else Hydra's ``.hydra/config.yaml``, else empty."""
+    for config in (folder / "config.yaml", folder / ".hydra" / "config.yaml"):
+        if config.exists():
+            return yaml.safe_load(config.read_text()) or {}
+    return {}
 
 
 def flatten_config(config: dict, prefix: str = "") -> Dict[str, object]:
@@ -70,7 +85,7 @@ def flatten_config(config: dict, prefix: str = "") -> Dict[str, object]:
 
 
 def read_run(folder: Path) -> Run:
-    config = flatten_config(yaml.safe_load((folder / ".hydra" / "config.yaml").read_text()) or {})
+    config = flatten_config(read_config(folder))
     for key in IGNORED_KEYS:
         config.pop(key, None)
     metrics_path, info_path = folder / "metrics.csv", folder / "run.json"

@@ -21,8 +21,9 @@ import torch as th
 from stable_baselines3 import HerReplayBuffer
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from herlab.buffer import Episode, GoalBatch, build_buffer
-from herlab.config import BufferConfig, EnvConfig
+from herlab.buffer import build_buffer
+from herlab.replay import Episode, GoalBatch
+from herlab.config import SCHEMAS, FetchConfig
 from herlab.env import make_task
 
 BATCH = 256
@@ -52,10 +53,10 @@ def random_episodes(n_episodes: int, rng: np.random.Generator):
 
 
 def herlab_buffers(n_transitions: int, batches_per_round: int):
-    task = make_task(EnvConfig(name="fetch_push", id="FetchPush-v4"), discrete=False)
+    task = make_task(FetchConfig(name="fetch_push", id="FetchPush-v4"), discrete=False)
     buffers = {}
     for name in ("uniform", "her", "per", "hgr"):
-        cfg = BufferConfig(name=name, size=n_transitions)
+        cfg = SCHEMAS["buffer"][name](size=n_transitions)
         buffers[name] = build_buffer(cfg, task, "future", 4, np.random.default_rng(0), total_batches=10**6)
     rng = np.random.default_rng(1)
     for episode in random_episodes(n_transitions // T, rng):

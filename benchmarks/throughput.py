@@ -49,11 +49,13 @@ def herlab_config(overrides):
     from hydra.core.global_hydra import GlobalHydra
 
     from herlab.config import register, to_config
+    from herlab.validation import validate
 
     register()
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(REPO / "conf"), version_base="1.3"):
         cfg = to_config(compose(config_name="config", overrides=list(overrides)))
+    validate(cfg)
     cfg.torch_threads = 1
     return cfg
 
@@ -320,7 +322,7 @@ import sys, json
 import numpy as np
 sys.path.insert(0, {repo!r})
 from benchmarks.throughput import herlab_config
-from herlab.buffer import Episode
+from herlab.replay import Episode
 from herlab.trainer import Trainer
 cfg = herlab_config({overrides!r})
 trainer = Trainer(cfg)
@@ -376,12 +378,12 @@ def cycle_breakdown(epochs: int, cycles: int) -> dict:
     from gymnasium_robotics.envs.robot_env import BaseRobotEnv, MujocoRobotEnv
 
     import herlab.algo
-    import herlab.buffer
+    import herlab.replay
     import herlab.trainer
 
     targets = {
         "train": (herlab.algo.GoalConditionedTrain, "train"),
-        "sample": (herlab.buffer.ReplayBuffer, "sample"),
+        "sample": (herlab.replay.ReplayBuffer, "sample"),
         "to_tensors": (herlab.algo, "to_tensors"),
         "collect": (herlab.trainer, "collect_episodes"),
         "act": (herlab.algo.GoalAgent, "act"),

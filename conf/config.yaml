@@ -2,12 +2,14 @@
 # Each group below is one folder of conf/ and one module of herlab/.
 defaults:
   - herlab_schema
+  - noise: gaussian
   - algo: ddpg
   - buffer: her
   - strategy: future
-  - noise: gaussian
   - env: fetch_reach
   - budget: default
+  # a sweep preset's per-task settings, conf/preset_task/<preset>.yaml (only hgr has some); nothing without one
+  - optional preset_task@_global_: ${oc.select:sweep,none}
   - _self_
 
 k: 4

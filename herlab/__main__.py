@@ -3,6 +3,13 @@
     python -m herlab                                   # DDPG + HER (future, k=4) on FetchReach, seed 0
     python -m herlab -m buffer=uniform,her seed=0,1    # one run folder per combination
     python -m herlab +sweep=hgr budget=tiny            # a preset from sweeps/
+    python -m herlab budget.epochs=100                 # rerun of a finished 50-epoch run: extends it to 100
+    python -m herlab restart=true                      # discard what the run folder holds, train from scratch
+
+A sweep is checked whole before any of its runs starts: every job's config is composed and validated, and a sweep
+with an invalid job is refused (exit 2), naming each bad job. A fault of a run folder that herlab knows (another
+config's run, a damaged checkpoint, a folder in use by another process, ...) is one line on stderr saying what to
+type, exit 1; in a sweep the run is marked failed and the others go on.
 """
 
 from __future__ import annotations
@@ -17,7 +24,10 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
+from herlab.callbacks import record_refusal
 from herlab.config import Config, ConfigError, register, to_config
+from herlab.run_folder import RunFolderError
+from herlab.validation import validate
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
 if not (CONF_DIR / "config.yaml").exists():
@@ -44,21 +54,29 @@ def resolve_torch_threads(config: Config) -> None:
 def main(cfg: DictConfig) -> float:
     try:
         config = to_config(cfg)
+        validate(config)
     except ConfigError as err:
         print(f"herlab: invalid config: {err}", file=sys.stderr)
         raise SystemExit(2) from None
-    from herlab.trainer import train  # after validation: a bad config fails fast, before torch loads
+    from herlab.trainer import train
 
     resolve_torch_threads(config)
     hydra_cfg = HydraConfig.get()
     run_dir = Path(hydra_cfg.runtime.output_dir)
     try:
-        result = train(config, run_dir)
+        result = train(config, run_dir, dict_config=cfg)
     except Exception as err:
         if hydra_cfg.mode != RunMode.MULTIRUN:
+            if isinstance(err, RunFolderError):
+                # A fault herlab can explain: its one-line message says what to type; a traceback would bury it.
+                print(f"herlab: {err}", file=sys.stderr)
+                raise SystemExit(1) from None
             raise
         # In a sweep one failed run must not stop the others: it is marked failed in its run.json, and the sweep
-        # summary at the end lists it and makes the command exit non-zero.
+        # summary at the end lists it and makes the command exit non-zero. A refused run (another config's run
+        # in its folder, a folder in use) leaves run.json as it is, so the summary learns of it from its note.
+        if isinstance(err, RunFolderError):
+            record_refusal(Path(hydra_cfg.sweep.dir), run_dir, err)
         log.error("run failed: %s: %s (%s)", type(err).__name__, err, run_dir)
         print(f"herlab: run failed: {type(err).__name__}: {err} ({run_dir})", file=sys.stderr)
         return float("nan")

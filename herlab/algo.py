@@ -4,7 +4,7 @@ herlab uses SB3's networks, optimizers and target networks as they are and overr
 lacks and the HER paper's code does:
 
 - running mean/std normalization of observation and goal (clipped to +-5), after clipping raw values to +-200;
-- the TD target clipped to [-1/(1-gamma), 0] when rewards are -1/0;
+- the TD target clipped to the task's return range ([-1/(1-gamma), 0] for -1/0 rewards);
 - the action L2 penalty in the actor loss;
 - importance-sampling weights on the TD loss and |TD error| sent back to the buffer (prioritized replay).
 
@@ -31,8 +31,8 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import polyak_update
 from torch.optim.adam import adam
 
-from herlab.buffer import Episode, GoalBatch, ReplayBuffer
-from herlab.config import AlgoConfig, ConfigError
+from herlab.replay import Episode, GoalBatch, ReplayBuffer
+from herlab.config import ActorCriticConfig, AlgoConfig, DDPGConfig, DQNConfig, TD3Config, require, require_finite
 from herlab.env import GoalTask
 from herlab.noise import Exploration
 
@@ -55,20 +55,34 @@ class Normalizer:
         return np.clip((x - self.stats.mean) / std, -self.clip, self.clip).astype(np.float32)
 
 
+# How the normalizer learns its statistics from a new episode (algo.normalizer_update).
+NORMALIZER_UPDATES = ("relabeled", "episode")
+
+
 class ObsGoalNormalizer:
-    """Clips raw observations and goals, normalizes each with its own statistics, and concatenates them."""
+    """Clips raw observations and goals, normalizes each with its own statistics, and concatenates them.
+
+    ``normalizer_update=relabeled`` (OpenAI baselines' ``_update_normalizer``): after an episode is stored, as many
+    transitions as it has are drawn from it with the buffer's own relabeling, and the statistics take their states
+    s_t and their goals, so the goal statistics follow k and the strategy the learner will see. ``episode``: the
+    episode's states s_0..s_L, and as goals both its desired goals and its achieved ones.
+    """
 
     def __init__(self, obs_dim: int, goal_dim: int, cfg: AlgoConfig) -> None:
         self.clip_obs = cfg.clip_obs
+        self.rule = cfg.normalizer_update
         self.obs = Normalizer(obs_dim, cfg.norm_eps, cfg.norm_clip, cfg.normalize)
         self.goal = Normalizer(goal_dim, cfg.norm_eps, cfg.norm_clip, cfg.normalize)
 
-    def update(self, episode: Episode) -> None:
-        """Fold a new episode in: its states, and as goals both the desired goals and the achieved ones (which
-        hindsight relabeling turns into goals)."""
-        self.obs.update(np.clip(episode.observation, -self.clip_obs, self.clip_obs))
-        goals = np.concatenate([episode.desired_goal, episode.achieved_goal[1:]])
-        self.goal.update(np.clip(goals, -self.clip_obs, self.clip_obs))
+    def update(self, episode: Episode, replay: ReplayBuffer, slot: int) -> None:
+        """Fold in the episode just stored in ``replay``'s ``slot``."""
+        if self.rule == "relabeled":
+            observation, goal = replay.relabeled_sample(slot, episode.length)
+        else:
+            observation = episode.observation
+            goal = np.concatenate([episode.desired_goal, episode.achieved_goal[1:]])
+        self.obs.update(np.clip(observation, -self.clip_obs, self.clip_obs))
+        self.goal.update(np.clip(goal, -self.clip_obs, self.clip_obs))
 
     def __call__(self, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
         c = self.clip_obs
@@ -389,14 +403,16 @@ class AlgoSpec:
     """How to build one algorithm: its SB3-based class, whether it acts in discrete actions, its own kwargs."""
 
     learner_class: type
+    schema: type  # the option's config schema (herlab.config)
     discrete: bool
     kwargs: Callable[[AlgoConfig], dict]
 
 
 ALGOS: Dict[str, AlgoSpec] = {
-    "ddpg": AlgoSpec(HerlabDDPG, discrete=False, kwargs=lambda cfg: {}),
+    "ddpg": AlgoSpec(HerlabDDPG, DDPGConfig, discrete=False, kwargs=lambda cfg: {}),
     "td3": AlgoSpec(
         HerlabTD3,
+        TD3Config,
         discrete=False,
         kwargs=lambda cfg: dict(
             policy_delay=cfg.policy_delay,
@@ -404,16 +420,66 @@ ALGOS: Dict[str, AlgoSpec] = {
             target_noise_clip=cfg.target_noise_clip,
         ),
     ),
-    "dqn": AlgoSpec(HerlabDQN, discrete=True, kwargs=lambda cfg: dict(max_grad_norm=cfg.max_grad_norm)),
+    "dqn": AlgoSpec(HerlabDQN, DQNConfig, discrete=True, kwargs=lambda cfg: dict(max_grad_norm=cfg.max_grad_norm)),
 }
 
 
-def check_algo_config(cfg: AlgoConfig) -> None:
-    """DDPG has no TD3 knobs: refuse them instead of silently ignoring them."""
-    if cfg.name != "td3":
-        for key, neutral in (("policy_delay", 1), ("target_policy_noise", 0.0), ("target_noise_clip", 0.0)):
-            if getattr(cfg, key) != neutral:
-                raise ConfigError(f"algo.{key}={getattr(cfg, key)!r} is not allowed with algo={cfg.name}: only td3 uses it")
+def check_algo_config(cfg: AlgoConfig) -> AlgoSpec:
+    """Refuse values of the chosen algorithm's schema that no type can (each option has only its own keys);
+    returns its :class:`AlgoSpec`."""
+    spec = ALGOS.get(cfg.name)
+    require(spec is not None and isinstance(cfg, spec.schema), "algo.name", cfg.name,
+            f"one of {sorted(ALGOS)}, chosen as the option (algo=NAME), not set as a value")
+    require_finite(cfg.learning_rate, "algo.learning_rate", 0.0, inclusive=False)
+    require(0.0 <= cfg.gamma < 1.0, "algo.gamma", cfg.gamma, "a number in [0, 1)")
+    require(0.0 <= cfg.polyak <= 1.0, "algo.polyak", cfg.polyak, "a number in [0, 1]")
+    require(len(cfg.net_arch) >= 1 and all(n >= 1 for n in cfg.net_arch), "algo.net_arch", cfg.net_arch,
+            "a non-empty list of positive layer widths")
+    require_finite(cfg.clip_obs, "algo.clip_obs", 0.0, inclusive=False)
+    require_finite(cfg.norm_clip, "algo.norm_clip", 0.0, inclusive=False)
+    require_finite(cfg.norm_eps, "algo.norm_eps", 0.0, inclusive=False)
+    require(cfg.normalizer_update in NORMALIZER_UPDATES, "algo.normalizer_update", cfg.normalizer_update,
+            f"one of {list(NORMALIZER_UPDATES)}")
+    require(cfg.precision in ("float32", "bfloat16"), "algo.precision", cfg.precision, "'float32' or 'bfloat16'")
+    if isinstance(cfg, ActorCriticConfig):
+        require_finite(cfg.action_l2, "algo.action_l2", 0.0)
+    if isinstance(cfg, TD3Config):
+        require(cfg.policy_delay >= 1, "algo.policy_delay", cfg.policy_delay, "an integer >= 1")
+        require_finite(cfg.target_policy_noise, "algo.target_policy_noise", 0.0)
+        require_finite(cfg.target_noise_clip, "algo.target_noise_clip", 0.0)
+    if isinstance(cfg, DQNConfig):
+        require_finite(cfg.max_grad_norm, "algo.max_grad_norm", 0.0, inclusive=False)
+    return spec
+
+
+def _layer_sizes(cfg: AlgoConfig, task: GoalTask) -> List[List[int]]:
+    """Widths of every network the learner keeps (online and target): [input, hidden..., output] each."""
+    state = task.obs_dim + task.goal_dim
+    hidden = list(cfg.net_arch)
+    if ALGOS[cfg.name].discrete:
+        q_net = [state, *hidden, int(task.action_space.n)]
+        return [q_net, q_net]
+    critics = 2 if cfg.name == "td3" else 1
+    actor = [state, *hidden, task.action_dim]
+    critic = [state + task.action_dim, *hidden, 1]
+    return [actor, actor] + [critic] * (2 * critics)
+
+
+def network_bytes(cfg: AlgoConfig, task: GoalTask) -> int:
+    """Parameters of every network, with gradients and Adam's two moments for the online ones, in float32."""
+    sizes = _layer_sizes(cfg, task)
+    params = [sum(a * b + b for a, b in zip(s[:-1], s[1:])) for s in sizes]
+    online, target = params[0::2], params[1::2]
+    return 4 * (4 * sum(online) + sum(target))
+
+
+def batch_bytes(cfg: AlgoConfig, task: GoalTask, batch_size: int) -> int:
+    """A conservative bound on what one gradient step holds: the sampled rows (a cycle's target pass at least
+    ``TARGET_PASS_ROWS``) and every network's activations and their gradients, in float32."""
+    rows = max(batch_size, TARGET_PASS_ROWS)
+    row = 2 * (task.obs_dim + task.goal_dim) + task.action_dim + 4
+    activations = sum(sum(s[1:]) for s in _layer_sizes(cfg, task))
+    return 4 * rows * (row + 2 * activations)
 
 
 class GoalAgent:
@@ -477,7 +543,6 @@ class GoalAgent:
 
 def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, exploration: Exploration, seed: int) -> GoalAgent:
     """Build the SB3 learner for ``task`` around ``buffer`` (herlab drives collection, so SB3 gets no env)."""
-    check_algo_config(cfg)
     spec = ALGOS[cfg.name]
     model = spec.learner_class(
         "MlpPolicy",
@@ -500,7 +565,7 @@ def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, explorati
     model._setup_model()
     normalizer = ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
     model.normalizer = normalizer
-    model.action_l2 = cfg.action_l2
+    model.action_l2 = getattr(cfg, "action_l2", 0.0)  # dqn has no actor
     model.precision = cfg.precision
-    model.target_bounds = (-1.0 / (1.0 - cfg.gamma), 0.0) if (cfg.clip_target and task.sparse) else None
+    model.target_bounds = task.return_range(cfg.gamma) if cfg.clip_target else None
     return GoalAgent(model, normalizer, exploration, task)

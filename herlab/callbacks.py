@@ -1,28 +1,114 @@
-"""Hydra callbacks: the end-of-sweep summary that lists failed runs and makes the sweep exit non-zero."""
+"""Hydra callbacks: a sweep is checked whole before its first run starts, and summarized when its last one ends.
+
+``SweepSummary.on_multirun_start`` expands the sweep into its jobs as Hydra's basic sweeper will, composes and
+validates each job's config, and refuses the whole sweep (exit 2, one line per bad job) when one is invalid, so a
+typo in the last value of a list does not surface hours into a sweep, after the other runs were written.
+``SweepSummary.on_multirun_end`` lists the runs that did not complete and makes the sweep exit 1.
+"""
 
 from __future__ import annotations
 
+import copy
 import json
 import sys
 from collections import Counter
 from pathlib import Path
-from typing import Any
+from typing import Any, Dict, List, Optional
 
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from hydra.core.global_hydra import GlobalHydra
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf, open_dict, read_write
+from omegaconf.errors import OmegaConfBaseException
+
+from herlab.config import ConfigError, to_config
+from herlab.validation import validate
+
+BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
+# Runs of a sweep that herlab refused without marking them failed (their folder holds another config's run, or is
+# in use): one JSON object a line, appended by each job, read by the summary.
+REFUSED = "refused.jsonl"
+
+
+def sweep_jobs(config: DictConfig) -> Optional[List[List[str]]]:
+    """The override lists of the jobs the sweep of ``config`` (the multirun's config) will launch, in order, or None
+    when its sweeper is not Hydra's basic one (whose expansion herlab does not know).
+
+    The basic sweeper parses ``hydra.sweeper.params`` (what a ``+sweep=NAME`` preset sets) followed by the command
+    line's task overrides, so a command-line value replaces the preset's, and takes the product of the lists."""
+    if config.hydra.sweeper.get("_target_") != BASIC_SWEEPER:
+        return None
+    params = config.hydra.sweeper.get("params") or {}
+    arguments = [f"{key}={value}" for key, value in params.items()]
+    arguments += list(OmegaConf.to_container(config.hydra.overrides.task, resolve=False))
+    parser = OverridesParser.create(config_loader=GlobalHydra.instance().config_loader())
+    (jobs,) = BasicSweeper.split_arguments(parser.parse_overrides(arguments), max_batch_size=None)
+    return jobs
+
+
+def check_job(config: DictConfig, overrides: List[str]) -> Optional[str]:
+    """Why the job of ``overrides`` would be refused (composition, schema or :func:`herlab.validation.validate`),
+    or None when it is valid. Composed the way the sweeper composes it (``load_sweep_config``)."""
+    try:
+        job_cfg = GlobalHydra.instance().config_loader().load_sweep_config(config, list(overrides))
+        # what the job function receives: its config without Hydra's node
+        task_cfg = copy.deepcopy(job_cfg)
+        with read_write(task_cfg), open_dict(task_cfg):
+            del task_cfg["hydra"]
+        validate(to_config(task_cfg))
+    except (ConfigError, HydraException, OmegaConfBaseException) as err:
+        lines = str(err).strip().splitlines()
+        return lines[0] if lines else type(err).__name__
+    return None
+
+
+def record_refusal(sweep_dir: Path, run_dir: Path, err: BaseException) -> None:
+    """Note that the sweep's run in ``run_dir`` was refused, for :meth:`SweepSummary.on_multirun_end`."""
+    sweep_dir.mkdir(parents=True, exist_ok=True)
+    line = json.dumps({"folder": str(run_dir), "type": type(err).__name__, "message": str(err)})
+    with open(sweep_dir / REFUSED, "a") as f:  # one short append per job: lines of parallel jobs do not mix
+        f.write(line + "\n")
 
 
 class SweepSummary(Callback):
-    """After a multirun, count the runs of the sweep folder by status and print each one that did not complete.
+    """Check every job of a multirun before any starts; after it, count the runs of the sweep folder by status and
+    print each one that did not complete.
 
-    Exits with status 1 when a run failed or did not finish, so scripts and CI notice.
+    Exits with status 2 before the sweep when a job's config is invalid, and with status 1 after it when a run
+    failed, was refused or did not finish, so scripts and CI notice.
     """
+
+    def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        # A refusal note left by an earlier sweep in this folder is not this sweep's.
+        (Path(config.hydra.sweep.dir) / REFUSED).unlink(missing_ok=True)
+        jobs = sweep_jobs(config)
+        if jobs is None:
+            return  # another sweeper (optuna, ...): its jobs are only known as it runs; each is validated then
+        bad: Dict[int, str] = {}
+        for index, overrides in enumerate(jobs):
+            why = check_job(config, overrides)
+            if why is not None:
+                bad[index] = why
+        if bad:
+            print(f"herlab: sweep refused, no run started: {len(bad)} of {len(jobs)} jobs have an invalid config; "
+                  "fix or remove these values and rerun:", file=sys.stderr)
+            swept = [i for i in range(len(jobs[0])) if len({job[i] for job in jobs}) > 1]
+            for index, why in bad.items():
+                # named by the values it sweeps (all its overrides in a sweep of one job): the rest is common
+                label = " ".join(jobs[index][i] for i in swept) if swept else " ".join(jobs[index])
+                print(f"herlab:   job {index} ({label}): {why}", file=sys.stderr)
+            sys.exit(2)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)
         statuses = {}
         for info_path in sorted(sweep_dir.rglob("run.json")):
-            statuses[info_path.parent] = json.loads(info_path.read_text())
+            try:
+                statuses[info_path.parent] = json.loads(info_path.read_text())
+            except ValueError:  # only a damaged file: run.json is written whole and renamed
+                statuses[info_path.parent] = {"status": "unreadable run.json"}
         counts = Counter(info.get("status") for info in statuses.values())
         print(f"sweep {sweep_dir}: {len(statuses)} runs, " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
         bad = {folder: info for folder, info in statuses.items() if info.get("status") != "completed"}
@@ -30,5 +116,11 @@ class SweepSummary(Callback):
             error = info.get("error") or {}
             why = f"{error.get('type')}: {error.get('message')}" if error else info.get("status")
             print(f"  {info.get('status')}: {folder}: {why}", file=sys.stderr)
-        if bad:
+        refused = []
+        if (sweep_dir / REFUSED).exists():
+            refused = [json.loads(line) for line in (sweep_dir / REFUSED).read_text().splitlines() if line.strip()]
+        for note in refused:
+            if Path(note["folder"]) not in bad:  # a run marked failed is listed above already
+                print(f"  refused: {note['folder']}: {note['type']}: {note['message']}", file=sys.stderr)
+        if bad or refused:
             sys.exit(1)

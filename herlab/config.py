@@ -1,18 +1,23 @@
-"""herlab's configuration schema.
+"""herlab's configuration schema: one dataclass per option of every config group, and nothing else.
 
-Every config group of ``conf/`` has one dataclass here. The top-level :class:`Config` is registered in Hydra's
-ConfigStore as ``herlab_schema`` and is the first entry of ``conf/config.yaml``'s defaults list, so Hydra itself
-refuses an unknown key or a value of the wrong type. What a type cannot express (``k >= 0``, an env id gymnasium
-knows, an algorithm that matches the env's action space, ...) is checked by :func:`validate` before any work starts.
+Each option of ``conf/<group>/`` has its own schema here (``DDPGConfig`` for ``algo=ddpg``, ``HERConfig`` for
+``buffer=her``, ...), registered in Hydra's ConfigStore as ``<group>/<option>_schema`` and named first in the option's
+defaults list. So Hydra itself refuses a key the chosen option does not have: ``buffer.alpha=0.5`` with ``buffer=her``,
+``noise.sigma=0.1`` with ``noise=none``, ``algo.max_grad_norm=1`` with ``algo=ddpg``. The top-level :class:`Config`
+is ``herlab_schema``, the first entry of ``conf/config.yaml``.
+
+This module imports no implementation. What a type cannot express (ranges, an env id gymnasium knows, memory) is
+checked by each group's own module, all of them called by :func:`herlab.validation.validate`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import enum
+import math
 import typing
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import Any, Dict, List, Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
@@ -29,40 +34,129 @@ class Seeding(enum.Enum):
     independent = "independent"  # distinct seeds for env, numpy and torch, derived from ``seed``
 
 
+def require(ok: bool, key: str, value, allowed: str) -> None:
+    """Raise :class:`ConfigError` for ``key=value`` unless ``ok``; ``allowed`` says what would be accepted."""
+    if not ok:
+        raise ConfigError(f"{key}={value!r} is not allowed: {allowed}")
+
+
+def require_finite(value, key: str, lowest: float, inclusive: bool = True) -> None:
+    """A finite number >= ``lowest`` (> ``lowest`` when not ``inclusive``)."""
+    above = value >= lowest if inclusive else value > lowest
+    require(math.isfinite(value) and above, key, value, f"a finite number {'>=' if inclusive else '>'} {lowest}")
+
+
+# -- algo ---------------------------------------------------------------------------------------------------------
+
+
 @dataclass
 class AlgoConfig:
-    """Off-policy learner. Defaults follow OpenAI baselines' DDPG+HER (the HER paper's code)."""
+    """What every off-policy learner takes. Defaults follow OpenAI baselines' DDPG+HER (the HER paper's code)."""
 
-    name: str = MISSING  # ddpg | td3 | dqn
+    name: str = MISSING
     learning_rate: float = 1e-3  # Adam, actor and critic (or Q-network)
     gamma: float = 0.98  # 1 - 1/T for T = 50
     polyak: float = 0.95  # target <- polyak * target + (1 - polyak) * online, once per cycle
     net_arch: List[int] = field(default_factory=lambda: [256, 256, 256])
-    action_l2: float = 1.0  # weight of mean(pi(s)^2) in the actor loss (ddpg, td3)
     clip_obs: float = 200.0  # raw observations and goals are clipped to +-clip_obs ...
     norm_clip: float = 5.0  # ... then normalized by running mean/std and clipped to +-norm_clip
     norm_eps: float = 0.01  # smallest std the normalizer divides by
     normalize: bool = True
-    clip_target: bool = True  # clip the TD target to [-1/(1-gamma), 0] when the env's rewards are -1/0
-    policy_delay: int = 1  # td3: actor updated every policy_delay critic updates
-    target_policy_noise: float = 0.0  # td3: std of the target policy smoothing noise
-    target_noise_clip: float = 0.0  # td3: clip of that noise
-    max_grad_norm: float = 10.0  # dqn: gradient norm clip
+    # relabeled: statistics from HER-relabeled transitions of each new episode (baselines); episode: its raw states
+    # and its desired and achieved goals
+    normalizer_update: str = "relabeled"
+    clip_target: bool = True  # clip the TD target to the return range of the task's rewards (README, target clipping)
     precision: str = "float32"  # float32 | bfloat16 (autocast matmuls in the train step; fast on AMX CPUs)
 
 
 @dataclass
-class BufferConfig:
-    """Replay buffer. ``uniform`` replays stored transitions as they were; ``her`` relabels goals at sample time;
-    ``per`` adds proportional prioritization over transitions; ``hgr`` ranks episodes and (transition, goal) pairs."""
+class ActorCriticConfig(AlgoConfig):
+    action_l2: float = 1.0  # weight of mean(pi(s)^2) in the actor loss
 
-    name: str = MISSING  # uniform | her | per | hgr
+
+@dataclass
+class DDPGConfig(ActorCriticConfig):
+    """DDPG as in OpenAI baselines HER."""
+
+    name: str = "ddpg"
+
+
+@dataclass
+class TD3Config(ActorCriticConfig):
+    """TD3 (Fujimoto et al. 2018) on the DDPG+HER defaults."""
+
+    name: str = "td3"
+    policy_delay: int = 2  # actor updated every policy_delay critic updates
+    target_policy_noise: float = 0.2  # std of the target policy smoothing noise
+    target_noise_clip: float = 0.5  # clip of that noise
+
+
+@dataclass
+class DQNConfig(AlgoConfig):
+    """DQN for discrete actions (bit flipping)."""
+
+    name: str = "dqn"
+    net_arch: List[int] = field(default_factory=lambda: [256])
+    max_grad_norm: float = 10.0  # gradient norm clip
+
+
+# -- buffer -------------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class BufferConfig:
+    """What every replay buffer takes."""
+
+    name: str = MISSING
     size: int = 1_000_000  # capacity in transitions
-    alpha: float = 0.6  # per, hgr: P ~ p^alpha over transitions (per) or episodes (hgr)
-    beta0: float = 0.4  # per, hgr: IS exponent, annealed linearly to 1 over the run's gradient steps
-    alpha_pair: float = 0.6  # hgr: alpha' of the pairs within an episode
-    beta0_pair: float = 0.4  # hgr: beta0' of the pairs, annealed to 1
-    eps: float = 1e-6  # per, hgr: p = |delta| + eps
+
+
+@dataclass
+class UniformConfig(BufferConfig):
+    """Plain replay: transitions with the goal they were collected with (``k`` and ``strategy`` do not apply)."""
+
+    name: str = "uniform"
+
+
+@dataclass
+class HERConfig(BufferConfig):
+    """Hindsight relabeling at sample time: a fraction 1 - 1/(1+k) of samples gets a goal from the strategy."""
+
+    name: str = "her"
+
+
+@dataclass
+class PrioritizedConfig(BufferConfig):
+    """What PER and HGR share."""
+
+    alpha: float = 0.6  # P ~ p^alpha (per: transitions; hgr: episodes by their mean pair priority)
+    beta0: float = 0.4  # IS exponent, annealed linearly to 1 over the run's gradient steps
+    eps: float = 1e-6  # p = |delta| + eps
+
+
+@dataclass
+class PERConfig(PrioritizedConfig):
+    """Proportional prioritized replay over transitions, with HER relabeling (seed 002)."""
+
+    name: str = "per"
+
+
+@dataclass
+class HGRConfig(PrioritizedConfig):
+    """Hindsight goal ranking (seed 001): episodes by mean pair priority, then (transition, goal) pairs."""
+
+    name: str = "hgr"
+    alpha_pair: float = 0.6  # alpha' of the pairs within an episode
+    beta0_pair: float = 0.4  # beta0' of the pairs, annealed to 1
+    # pairs: original-goal samples draw their transition from the pair distribution, carry the pair IS term and
+    # update pair priorities (the authors' code); uniform: they draw it uniformly and update nothing
+    original_goal: str = "pairs"
+    # batch: IS weights divided by the batch's largest; global: each level's weight by the largest it can take in
+    # the whole buffer (the authors' "global_norm", used for Push and Slide)
+    weight_norm: str = "batch"
+
+
+# -- strategy -----------------------------------------------------------------------------------------------------
 
 
 @dataclass
@@ -72,31 +166,74 @@ class StrategyConfig:
     name: str = MISSING  # final | future | episode | random
 
 
+# -- noise --------------------------------------------------------------------------------------------------------
+
+
 @dataclass
 class NoiseConfig:
     """Exploration: with probability ``random_eps`` a uniform random action, else the policy's action plus noise.
 
-    For DQN ``random_eps`` is the epsilon of epsilon-greedy, and only ``noise=none`` is accepted.
+    For DQN ``random_eps`` is the epsilon of epsilon-greedy (``algo=dqn`` selects ``noise=none``).
     """
 
-    name: str = MISSING  # gaussian | ou | none
-    sigma: float = 0.2  # std of the Gaussian noise, or of the OU process
-    theta: float = 0.15  # ou: mean reversion rate
-    dt: float = 1e-2  # ou: time step
+    name: str = MISSING
     random_eps: float = 0.3
 
 
 @dataclass
+class NoNoiseConfig(NoiseConfig):
+    name: str = "none"
+
+
+@dataclass
+class GaussianNoiseConfig(NoiseConfig):
+    name: str = "gaussian"
+    sigma: float = 0.2  # std of the noise at every step
+
+
+@dataclass
+class OUNoiseConfig(NoiseConfig):
+    """Ornstein-Uhlenbeck noise x_{n+1} = x_n - theta x_n dt + s sqrt(dt) N(0, 1) (SB3's process)."""
+
+    name: str = "ou"
+    # stationary: sigma is the std of the noise at every step (each episode starts from the stationary law, and
+    # s = sigma sqrt((1 - (1 - theta dt)^2) / dt)); sb3: sigma is SB3's s and each episode starts at 0
+    parameterization: str = "stationary"
+    sigma: float = 0.2
+    theta: float = 0.15  # mean reversion rate
+    dt: float = 1e-2  # time step
+
+
+# -- env ----------------------------------------------------------------------------------------------------------
+
+
+@dataclass
 class EnvConfig:
-    """A goal-conditioned task: a gymnasium-robotics Fetch env, or bit flipping."""
+    """A goal-conditioned task."""
 
     name: str = MISSING
     id: str = MISSING  # gymnasium id, or "BitFlipping" for SB3's bit flipping env
-    sparse: bool = True  # rewards are -1 (goal not reached) / 0 (reached)
-    n_bits: int = 10  # bit flipping only
-    max_steps: Optional[int] = None  # bit flipping: episode length (None: n_bits)
-    random_goal: bool = True  # bit flipping: a new uniform goal each episode (HER paper) instead of all ones
-    continuous: Optional[bool] = None  # bit flipping: action space; None follows the algorithm
+
+
+@dataclass
+class FetchConfig(EnvConfig):
+    """A gymnasium-robotics Fetch task; ``sparse`` must match the id (``...Dense-v4`` is the dense reward)."""
+
+    sparse: bool = True  # rewards are -1 (goal not reached) / 0 (reached); false: minus the distance
+
+
+@dataclass
+class BitFlipConfig(EnvConfig):
+    """Bit flipping (HER paper): n bits, one action flips one bit, reward 0 only when state == goal."""
+
+    id: str = "BitFlipping"
+    n_bits: int = 10
+    max_steps: Optional[int] = None  # episode length (None: n_bits)
+    random_goal: bool = True  # a new uniform goal each episode (HER paper) instead of all ones
+    continuous: Optional[bool] = None  # action space; None follows the algorithm
+
+
+# -- budget -------------------------------------------------------------------------------------------------------
 
 
 @dataclass
@@ -111,24 +248,41 @@ class BudgetConfig:
     eval_episodes: int = MISSING
 
 
+# -- the whole run ------------------------------------------------------------------------------------------------
+
+DEFAULT_K = 4
+DEFAULT_STRATEGY = "future"
+
+
 @dataclass
 class Config:
-    """A whole herlab run."""
+    """A whole herlab run. Each group's node is the schema of the option chosen for it (:data:`SCHEMAS`)."""
 
-    algo: AlgoConfig = MISSING
-    buffer: BufferConfig = MISSING
+    algo: Any = MISSING
+    buffer: Any = MISSING
     strategy: StrategyConfig = MISSING
-    noise: NoiseConfig = MISSING
-    env: EnvConfig = MISSING
+    noise: Any = MISSING
+    env: Any = MISSING
     budget: BudgetConfig = MISSING
-    k: int = 4  # relabeled goals per real one: relabel probability 1 - 1/(1+k)
-    seed: int = 0
+    k: int = DEFAULT_K  # relabeled goals per real one: relabel probability 1 - 1/(1+k)
+    seed: int = 0  # in [0, 2^32)
     seeding: Seeding = Seeding.shared
     torch_threads: Optional[int] = None  # None: 1, or cores / parallel jobs under the joblib launcher
     progress: bool = True  # tqdm progress bar
     checkpoint: bool = True  # write checkpoint.pt after every epoch, so a rerun continues an interrupted run
+    restart: bool = False  # discard what the run folder holds (metrics, checkpoint) and train from scratch
     n_envs: int = 1  # envs stepped together to collect a cycle's episodes (one batched policy forward per step)
     vector_env: str = "sync"  # sync: envs in this process; async: one subprocess per env
+
+
+# The schema of every option of every group with more than one schema: conf/<group>/<option>.yaml names
+# ``<option>_schema`` first in its defaults list.
+SCHEMAS: Dict[str, Dict[str, type]] = {
+    "algo": {"ddpg": DDPGConfig, "td3": TD3Config, "dqn": DQNConfig},
+    "buffer": {"uniform": UniformConfig, "her": HERConfig, "per": PERConfig, "hgr": HGRConfig},
+    "noise": {"gaussian": GaussianNoiseConfig, "ou": OUNoiseConfig, "none": NoNoiseConfig},
+    "env": {"fetch": FetchConfig, "bit_flip": BitFlipConfig},
+}
 
 
 def run_name(override_dirname: str, seed: int) -> str:
@@ -137,21 +291,23 @@ def run_name(override_dirname: str, seed: int) -> str:
 
 
 def register() -> None:
-    """Register the schema and herlab's resolvers; safe to call more than once."""
-    ConfigStore.instance().store(name="herlab_schema", node=Config)
+    """Register the schemas and herlab's resolvers; safe to call more than once."""
+    store = ConfigStore.instance()
+    store.store(name="herlab_schema", node=Config)
+    for group, options in SCHEMAS.items():
+        for option, schema in options.items():
+            store.store(group=group, name=f"{option}_schema", node=schema)
     if not OmegaConf.has_resolver("herlab_run_name"):
         OmegaConf.register_new_resolver("herlab_run_name", run_name)
 
 
 def to_config(cfg) -> Config:
-    """Turn a composed DictConfig into a typed :class:`Config` (validated)."""
+    """Turn a composed DictConfig into a typed :class:`Config`, refusing keys no schema has (not yet validated:
+    see :func:`herlab.validation.validate`)."""
     if isinstance(cfg, Config):
-        typed = cfg
-    else:
-        _check_known_keys(cfg, Config, "")
-        typed = OmegaConf.to_object(cfg)
-    validate(typed)
-    return typed
+        return cfg
+    _check_known_keys(cfg, Config, "")
+    return OmegaConf.to_object(cfg)
 
 
 def _check_known_keys(node, schema: type, prefix: str) -> None:
@@ -159,79 +315,9 @@ def _check_known_keys(node, schema: type, prefix: str) -> None:
     known = typing.get_type_hints(schema)
     for key in node.keys():
         if key not in known:
-            raise ConfigError(f"{prefix}{key} is not a herlab config key: allowed keys are {sorted(known)}")
-        if dataclasses.is_dataclass(known[key]):
-            _check_known_keys(node[key], known[key], f"{prefix}{key}.")
-
-
-def _require(ok: bool, key: str, value, allowed: str) -> None:
-    if not ok:
-        raise ConfigError(f"{key}={value!r} is not allowed: {allowed}")
-
-
-def validate(cfg: Config) -> None:
-    """Refuse values a type cannot express. Raises :class:`ConfigError` naming key, value and what is allowed."""
-    # Imported here so that the schema module stays free of torch / gymnasium imports.
-    from herlab import algo, buffer, env, noise, strategy
-
-    _require(cfg.algo.name in algo.ALGOS, "algo.name", cfg.algo.name, f"one of {sorted(algo.ALGOS)}")
-    _require(cfg.buffer.name in buffer.BUFFERS, "buffer.name", cfg.buffer.name, f"one of {sorted(buffer.BUFFERS)}")
-    _require(
-        cfg.strategy.name in strategy.STRATEGIES,
-        "strategy.name",
-        cfg.strategy.name,
-        f"one of {sorted(strategy.STRATEGIES)}",
-    )
-    _require(cfg.noise.name in noise.NOISES, "noise.name", cfg.noise.name, f"one of {sorted(noise.NOISES)}")
-    _require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
-    _require(
-        cfg.torch_threads is None or cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads, "an integer >= 1 or null"
-    )
-    _require(0.0 <= cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma, "a float in [0, 1)")
-    _require(0.0 <= cfg.algo.polyak <= 1.0, "algo.polyak", cfg.algo.polyak, "a float in [0, 1]")
-    _require(cfg.algo.learning_rate > 0, "algo.learning_rate", cfg.algo.learning_rate, "a float > 0")
-    _require(cfg.algo.precision in ("float32", "bfloat16"), "algo.precision", cfg.algo.precision,
-             "'float32' or 'bfloat16'")
-    _require(cfg.algo.policy_delay >= 1, "algo.policy_delay", cfg.algo.policy_delay, "an integer >= 1")
-    _require(
-        len(cfg.algo.net_arch) >= 1 and all(n >= 1 for n in cfg.algo.net_arch),
-        "algo.net_arch",
-        cfg.algo.net_arch,
-        "a non-empty list of positive layer widths",
-    )
-    _require(0.0 <= cfg.noise.random_eps <= 1.0, "noise.random_eps", cfg.noise.random_eps, "a float in [0, 1]")
-    _require(cfg.noise.sigma >= 0.0, "noise.sigma", cfg.noise.sigma, "a float >= 0")
-    for key in ("alpha", "alpha_pair"):
-        _require(getattr(cfg.buffer, key) >= 0, f"buffer.{key}", getattr(cfg.buffer, key), "a float >= 0")
-    for key in ("beta0", "beta0_pair"):
-        value = getattr(cfg.buffer, key)
-        _require(0.0 <= value <= 1.0, f"buffer.{key}", value, "a float in [0, 1]")
-    _require(cfg.buffer.eps > 0, "buffer.eps", cfg.buffer.eps, "a float > 0")
-    _require(cfg.n_envs >= 1, "n_envs", cfg.n_envs, "an integer >= 1")
-    _require(
-        cfg.budget.episodes_per_cycle % cfg.n_envs == 0,
-        "n_envs",
-        cfg.n_envs,
-        f"a divisor of budget.episodes_per_cycle={cfg.budget.episodes_per_cycle} (a cycle collects whole rounds)",
-    )
-    _require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
-    _require(cfg.buffer.size >= 1, "buffer.size", cfg.buffer.size, "an integer >= 1 (transitions)")
-    for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes"):
-        value = getattr(cfg.budget, key)
-        _require(value >= 1, f"budget.{key}", value, "an integer >= 1")
-    _require(cfg.budget.batches_per_cycle >= 0, "budget.batches_per_cycle", cfg.budget.batches_per_cycle, ">= 0")
-    algo.check_algo_config(cfg.algo)
-    task = env.make_task(cfg.env, discrete=algo.ALGOS[cfg.algo.name].discrete)  # validates the env config
-    if algo.ALGOS[cfg.algo.name].discrete:
-        _require(
-            cfg.noise.name == "none",
-            "noise",
-            cfg.noise.name,
-            "'none' with algo=dqn (discrete actions take no action noise; noise.random_eps is DQN's epsilon)",
-        )
-    _require(
-        cfg.buffer.size >= task.max_steps,
-        "buffer.size",
-        cfg.buffer.size,
-        f"at least one episode ({task.max_steps} transitions) for env={cfg.env.name}",
-    )
+            where = f"{prefix.rstrip('.')} ({schema.__name__})" if prefix else "the top level"
+            raise ConfigError(f"{prefix}{key} is not a herlab config key at {where}: allowed keys are {sorted(known)}")
+        child = node[key]
+        child_schema = OmegaConf.get_type(node, key) if OmegaConf.is_config(child) else None
+        if child_schema is not None and dataclasses.is_dataclass(child_schema):
+            _check_known_keys(child, child_schema, f"{prefix}{key}.")

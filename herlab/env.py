@@ -11,13 +11,13 @@ import contextlib
 import io
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Tuple
 
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.envs import BitFlippingEnv
 
-from herlab.config import ConfigError, EnvConfig
+from herlab.config import BitFlipConfig, ConfigError, EnvConfig, FetchConfig, require
 
 BIT_FLIPPING_ID = "BitFlipping"
 
@@ -45,7 +45,7 @@ class GoalTask:
     :param max_steps: the longest an episode can be
     :param compute_reward: vectorized ``r(achieved_goal, desired_goal)`` over a leading batch axis
     :param terminates_on_success: whether reaching the goal ends the episode (bit flipping) or not (Fetch)
-    :param sparse: rewards are -1/0, so the TD target can be clipped to [-1/(1-gamma), 0]
+    :param reward_range: (lowest, highest) reward of one step, from which the TD target's clip range follows
     """
 
     make: Callable[[], gym.Env]
@@ -55,7 +55,13 @@ class GoalTask:
     max_steps: int
     compute_reward: Callable[[np.ndarray, np.ndarray], np.ndarray]
     terminates_on_success: bool
-    sparse: bool
+    reward_range: Tuple[float, float] = (-1.0, 0.0)
+
+    def return_range(self, gamma: float) -> Tuple[float, float]:
+        """The range of a discounted return sum_t gamma^t r_t over an unbounded horizon: [lo, hi] / (1 - gamma)
+        (lo and hi at most 0 and at least 0: a return can always be 0 when the episode ends at once)."""
+        low, high = self.reward_range
+        return min(low, 0.0) / (1.0 - gamma), max(high, 0.0) / (1.0 - gamma)
 
     @property
     def discrete(self) -> bool:
@@ -81,13 +87,22 @@ def _register_robotics() -> None:
     gym.register_envs(gymnasium_robotics)
 
 
-def validate_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
+# Dense Fetch rewards are minus the distance to the goal, in metres. herlab clips their returns at minus this distance
+# per step, as OpenAI baselines clips every Fetch return to [-1/(1-gamma), 0]: both reward arms of a comparison are
+# clipped alike. Fetch's goals lie within 0.45 m of the gripper's or object's start; only an object pushed off the
+# table gets farther.
+DENSE_DISTANCE_BOUND = 1.0
+
+
+def check_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
     """Refuse an env config that cannot be built, before any work starts."""
-    if cfg.id == BIT_FLIPPING_ID:
-        if cfg.n_bits < 1:
-            raise ConfigError(f"env.n_bits={cfg.n_bits!r} is not allowed: an integer >= 1")
-        if cfg.max_steps is not None and cfg.max_steps < 1:
-            raise ConfigError(f"env.max_steps={cfg.max_steps!r} is not allowed: an integer >= 1, or null (n_bits)")
+    if isinstance(cfg, BitFlipConfig):
+        require(cfg.id == BIT_FLIPPING_ID, "env.id", cfg.id, f"{BIT_FLIPPING_ID!r} for a bit flipping env")
+        # the observation and goal are n_bits long and an episode n_bits steps: the buffer and networks grow as
+        # n_bits^2 and n_bits, and the memory check refuses what cannot fit
+        require(cfg.n_bits >= 1, "env.n_bits", cfg.n_bits, "an integer >= 1")
+        require(cfg.max_steps is None or cfg.max_steps >= 1, "env.max_steps", cfg.max_steps,
+                "an integer >= 1, or null (n_bits)")
         if cfg.continuous is not None and cfg.continuous == discrete_algo:
             kind = "continuous" if cfg.continuous else "discrete"
             raise ConfigError(
@@ -95,14 +110,20 @@ def validate_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
                 f"use {'algo=dqn' if cfg.continuous is False else 'algo=ddpg or algo=td3'} or env.continuous=null"
             )
         return
+    require(isinstance(cfg, FetchConfig), "env", cfg.name, "an option of conf/env")
+    require(cfg.id != BIT_FLIPPING_ID, "env.id", cfg.id, "a gymnasium id; bit flipping is env=bit_flip")
     _register_robotics()
     try:
         spec = gym.spec(cfg.id)
     except gym.error.Error as err:
         raise ConfigError(
             f"env.id={cfg.id!r} is not allowed: gymnasium does not know it ({err}); use a Fetch id such as "
-            f"'FetchReach-v4' or {BIT_FLIPPING_ID!r}"
+            f"'FetchReach-v4' or env=bit_flip"
         ) from None
+    dense_id = "Dense" in spec.id
+    require(cfg.sparse != dense_id, "env.sparse", cfg.sparse,
+            f"{not dense_id} for env.id={spec.id!r}: the reward is set by the env id "
+            f"({'...Dense-v4 ids are dense' if dense_id else 'choose a ...Dense-v4 env for the dense reward'})")
     if discrete_algo:
         raise ConfigError(
             f"env={cfg.name} ({spec.id}) has continuous actions, which algo=dqn cannot act in: "
@@ -111,9 +132,9 @@ def validate_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
 
 
 def make_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
-    """Build the :class:`GoalTask` of an env config (validated by :func:`validate_env_config` first)."""
-    validate_env_config(cfg, discrete_algo=discrete)
-    if cfg.id == BIT_FLIPPING_ID:
+    """Build the :class:`GoalTask` of an env config (checked by :func:`check_env_config` first)."""
+    check_env_config(cfg, discrete_algo=discrete)
+    if isinstance(cfg, BitFlipConfig):
         return _bit_flipping_task(cfg, discrete)
     return _gymnasium_task(cfg)
 
@@ -138,7 +159,7 @@ def _bit_flipping_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
         max_steps=max_steps,
         compute_reward=compute_reward,
         terminates_on_success=True,
-        sparse=True,
+        reward_range=(-1.0, 0.0),
     )
 
 
@@ -173,5 +194,5 @@ def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
         max_steps=int(max_steps),
         compute_reward=compute_reward,
         terminates_on_success=False,
-        sparse=cfg.sparse,
+        reward_range=(-1.0, 0.0) if cfg.sparse else (-DENSE_DISTANCE_BOUND, 0.0),
     )

@@ -1,28 +1,48 @@
 """``buffer=hgr``: hindsight goal ranking (Luu & Yoo 2021; the HGR presentation, seed 001).
 
-Two levels of prioritization:
+Two levels of prioritization, equations numbered as in seed 001:
 
-- episodes: P(n) = p_n^alpha / sum_m p_m^alpha, with p_n the mean priority of episode n's pairs (seed 001 eq. 4),
-  kept in a :class:`SumMinTree`;
-- within a sampled episode, a (transition j, hindsight goal i) pair: P'(j, i) = p_ji^alpha' / sum over the
+- within an episode, a (transition j, hindsight goal i) pair: P'(j, i) = p_ji^alpha' / sum of p^alpha' over the
   episode's candidate pairs (eq. 3), one vectorized draw for the whole batch;
-- IS weight w = (N_e P(n))^-beta * (L P'(j, i))^-beta' divided by the batch maximum (eq. 5), L the number of
-  candidate pairs of the episode, beta and beta' annealed linearly to 1 over the run's gradient steps;
-- new episodes get the largest priority seen; after a gradient step the sampled pairs get p = |delta| + eps and
-  their episodes' priorities are recomputed.
+- episodes: P(n) = p_n^alpha / sum_m p_m^alpha, with p_n the mean priority of episode n's pairs (eq. 4), kept in a
+  :class:`SumMinTree`;
+- IS weight w = (N_e P(n))^-beta * (L_n P'(j, i))^-beta' (eq. 5), N_e the stored episodes, L_n the candidate pairs
+  of episode n, beta and beta' annealed linearly to 1 over the run's gradient steps; then normalized by
+  ``buffer.weight_norm``:
+
+  - ``batch`` (default, seed 001): w divided by the batch's largest w;
+  - ``global`` (the authors' ``global_norm``, their setting for Push and Slide): each level divided by the largest
+    weight it can take, and no batch maximum. Episode level: (N_e P_min)^-beta, P_min from the episode tree's min,
+    so (P(n) / P_min)^-beta. Pair level, as the authors' ``_encode_sample`` does it: per sampled episode, the
+    weight of its least likely pair, (L_n P'_min(n))^-beta', so (P'(j, i) / P'_min(n))^-beta'. Both terms are <= 1.
+
+- new episodes get the largest priority seen; after a gradient step each sampled pair gets p = |delta| + eps and its
+  episode's priority (the mean) is recomputed.
+
+k: a fraction 1/(1+k) of the batch keeps the episode's original desired goal. ``buffer.original_goal`` says what
+those samples are:
+
+- ``pairs`` (default, the authors' code): every sample draws its episode by priority and a (j, i) pair by P'; an
+  original-goal sample uses t = j of its pair with the desired goal the episode was collected with, carries the pair
+  term of eq. 5 and sends its TD error to that pair like any other sample (so with k = 0 priorities still learn);
+- ``uniform``: original-goal samples draw the episode by priority and the transition uniformly; their pair term is 1
+  and their TD errors update nothing, since an original-goal transition is no (j, i) pair.
 
 Candidate pairs follow the strategy (goal states indexed as in :mod:`herlab.strategy`, s_0 .. s_L):
 
 - ``future``: goal state i with j+1 <= i <= L, so i = j+1, the transition's own next state, *is* included, as in
-  ``strategy=future``: L(L+1)/2 pairs (1,275 for L = 50; the seed's count without it is L(L-1)/2 = 1,225);
+  ``strategy=future`` and in the authors' lookup table: L(L+1)/2 pairs (1,275 for L = 50; the seed's count without
+  it is L(L-1)/2 = 1,225);
 - ``episode``: every (j, i) with 1 <= i <= L: L^2 pairs;
 - ``final``: one goal per transition (s_L), so a pair is a transition: the pair level ranks the transitions;
 - ``random``: goals come from the whole buffer, so no (j, i) priority can be stored: one priority per transition
   (its latest TD error) feeds the episode's mean, and within an episode transitions are drawn uniformly.
 
-k: as in the seed's sampler, a fraction 1/(1+k) of the batch keeps the episode's original goal: those samples draw
-the episode by priority and the transition uniformly (their pair term of the IS weight is 1), and their TD errors
-update no pair, since an original-goal transition is no (j, i) pair.
+The authors' code: github.com/tunglm2203/hgr, baselines/baselines/her/replay_buffer.py (PrioritizedReplayBuffer:
+``sample``, ``_encode_sample``, ``update_priorities``). Where herlab differs from it: with ``weight_norm=batch``
+their pair term uses the pair's mass p^alpha' in place of P'(j, i) = p^alpha' / sum (the sum cancels under
+``global``, not under the batch maximum); herlab follows eq. 5. Their ddpg.py anneals beta' on beta's own schedule
+(their beta0' is unused); herlab keeps ``beta0_pair``.
 
 Memory: one float32 priority per candidate pair, so for a 1e6-transition buffer of 50-step episodes with
 ``future``, 20,000 episodes x 1,275 pairs x 4 bytes = 102 MB (``episode``: 2,500 pairs, 200 MB).
@@ -32,9 +52,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from herlab.buffer import Draw, GoalBatch, ReplayBuffer
+from herlab.replay import Draw, GoalBatch, ReplayBuffer
 from herlab.per import AnnealedExponent, PrioritizedBuffer
 from herlab.segment_tree import SumMinTree
+
+
+# buffer.original_goal and buffer.weight_norm (herlab.config.HGRConfig)
+HGR_ORIGINAL_GOAL = ("pairs", "uniform")
+HGR_WEIGHT_NORMS = ("batch", "global")
+
+
+def pairs_per_episode(strategy: str, max_steps: int) -> int:
+    """Candidate (transition, goal) pairs of an episode of ``max_steps`` transitions (the pair array's width)."""
+    T = max_steps
+    return {"future": T * (T + 1) // 2, "episode": T * T}.get(strategy, T)
 
 
 class PairLayout:
@@ -73,7 +104,8 @@ class PairLayout:
 class HindsightGoalRankingBuffer(PrioritizedBuffer):
     """HGR: episodes in a :class:`SumMinTree` by mean pair priority, pairs within an episode by their priority.
 
-    Takes :class:`PrioritizedBuffer`'s arguments; ``cfg`` also gives ``alpha_pair`` and ``beta0_pair``.
+    Takes :class:`PrioritizedBuffer`'s arguments; ``cfg`` (:class:`herlab.config.HGRConfig`) also gives
+    ``alpha_pair``, ``beta0_pair``, ``original_goal`` and ``weight_norm``.
     """
 
     slot_arrays = ReplayBuffer.slot_arrays + ("pair_mass", "priority_sum", "n_pairs")
@@ -84,6 +116,9 @@ class HindsightGoalRankingBuffer(PrioritizedBuffer):
         self.layout = PairLayout(self.strategy_name, self.max_steps)
         self.alpha_pair = self.cfg.alpha_pair
         self.beta_pair = AnnealedExponent(self.cfg.beta0_pair, self.total_batches)
+        # pairs: every sample's transition comes from a ranked pair; uniform: only the relabeled samples'
+        self.every_sample_ranked = self.cfg.original_goal == "pairs"
+        self.global_norm = self.cfg.weight_norm == "global"
         self.episode_tree = SumMinTree(self.n_slots)
         # Pairs are drawn with mass p^alpha'. Storing the mass itself (not p) spares a power over every candidate
         # pair of every sampled episode; p is recovered for the few pairs an update touches. With alpha' = 0 (or
@@ -110,32 +145,52 @@ class HindsightGoalRankingBuffer(PrioritizedBuffer):
     def draw(self, n: int) -> Draw:
         batch_index = self.start_batch()
         beta, beta_pair = self.beta(batch_index), self.beta_pair(batch_index)
-        ep = self.episode_tree.sample(n, self.rng)
-        episode_probability = self.episode_tree[ep] / self.episode_tree.total
-        weight = (self.n_episodes * episode_probability) ** (-beta)  # eq. (5), episode term
-
-        relabeled = self.rng.random(n) < self.relabel_probability
-        pair = np.full(n, -1, dtype=np.int64)
+        ep = self.episode_tree.sample(n, self.rng)  # eq. (4)
         lengths = self.lengths[ep]
-        t = (self.rng.random(n) * lengths).astype(np.int64)  # original-goal samples: uniform transition
+        relabeled = self.rng.random(n) < self.relabel_probability
+        ranked = np.ones(n, dtype=bool) if self.every_sample_ranked else relabeled  # relabeled is always ranked
+
+        pair = np.full(n, -1, dtype=np.int64)
+        t = np.zeros(n, dtype=np.int64)
+        pair_weight = np.ones(n)  # 1 for a sample whose transition was drawn uniformly
+        if ranked.any():
+            rows = ep[ranked]
+            chosen, probability, least_probable = self._draw_pairs(rows)  # eq. (3)
+            pair[ranked] = chosen
+            t[ranked] = self.layout.transition[chosen]
+            if self.global_norm:  # (L P')^-beta' over its largest value in the episode, (L P'_min)^-beta'
+                pair_weight[ranked] = (probability / least_probable) ** (-beta_pair)
+            else:
+                pair_weight[ranked] = (self.n_pairs[rows] * probability) ** (-beta_pair)  # eq. (5), pair term
+        unranked = ~ranked
+        if unranked.any():  # original_goal=uniform: a uniform transition of the episode
+            t[unranked] = (self.rng.random(int(unranked.sum())) * lengths[unranked]).astype(np.int64)
+
+        # Samples that keep the original goal carry their own (episode, t) as placeholders (see ReplayBuffer.relabel).
         goal_episode, goal_state = ep.copy(), t.copy()
         if relabeled.any():
-            rows = ep[relabeled]
-            chosen, pair_probability = self._draw_pairs(rows)
-            pair[relabeled] = chosen
-            t[relabeled] = self.layout.transition[chosen]
-            goal_state[relabeled] = np.where(self.layout.goal[chosen] >= 0, self.layout.goal[chosen], lengths[relabeled])
+            goal = self.layout.goal[pair[relabeled]]
+            goal_state[relabeled] = np.where(goal >= 0, goal, lengths[relabeled])  # -1: s_L of the episode (final)
             if self.strategy_name == "random":
                 goal_episode[relabeled], goal_state[relabeled] = self.strategy(
-                    rows, t[relabeled], self.lengths, self.rng, self.sample_transitions
+                    ep[relabeled], t[relabeled], self.lengths, self.rng, self.sample_transitions
                 )
-            weight[relabeled] *= (self.n_pairs[rows] * pair_probability) ** (-beta_pair)  # eq. (5), pair term
-        weight = weight / weight.max()
+
+        episode_probability = self.episode_tree[ep] / self.episode_tree.total
+        if self.global_norm:  # (N_e P)^-beta over its largest value in the buffer, (N_e P_min)^-beta
+            smallest = self.episode_tree.min / self.episode_tree.total
+            weight = (episode_probability / smallest) ** (-beta) * pair_weight
+        else:
+            weight = (self.n_episodes * episode_probability) ** (-beta) * pair_weight  # eq. (5)
+            weight = weight / weight.max()
         return Draw(ep, t, relabeled, goal_episode, goal_state, weight=weight.astype(np.float32), pair=pair)
 
     def _draw_pairs(self, rows: np.ndarray):
         """One pair per sampled episode, P'(j, i) ∝ p_ji^alpha' over its candidate pairs (eq. 3), all at once:
-        one cumulative sum over the sampled rows laid end to end, one searchsorted for every sample."""
+        one cumulative sum over the sampled rows laid end to end, one searchsorted for every sample.
+
+        Returns the chosen pair of each row, its probability P', and (for ``weight_norm=global``, else None) the
+        smallest P' among the row's candidate pairs."""
         mass = self.pair_mass[rows]
         if self.uniform_pairs:
             mass = (mass > 0).astype(np.float32)
@@ -144,12 +199,18 @@ class HindsightGoalRankingBuffer(PrioritizedBuffer):
         row_start = np.concatenate([[0.0], row_end[:-1]])
         row_total = row_end - row_start
         target = row_start + self.rng.random(len(rows)) * row_total
+        # Rounding may put a target on its row's end, past the row's last pair with mass: keep it just below.
+        target = np.minimum(target, np.nextafter(row_end, -np.inf))
         position = np.searchsorted(flat, target, side="right")
-        # Keep each draw inside its own row, and off empty pairs when rounding lands on a boundary.
-        position = np.clip(position, np.arange(len(rows)) * self.layout.size, np.arange(1, len(rows) + 1) * self.layout.size - 1)
+        # Keep each draw inside its own row.
+        first = np.arange(len(rows)) * self.layout.size
+        position = np.clip(position, first, first + self.layout.size - 1)
         chosen = position % self.layout.size
         probability = mass[np.arange(len(rows)), chosen] / row_total
-        return chosen, probability
+        least_probable = None
+        if self.global_norm:  # a pass over the rows only when it is needed
+            least_probable = np.where(mass > 0, mass, np.inf).min(axis=1) / row_total
+        return chosen, probability, least_probable
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
         has_pair = batch.pair >= 0

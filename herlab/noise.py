@@ -18,17 +18,64 @@ from stable_baselines3.common.noise import (
     VectorizedActionNoise,
 )
 
-from herlab.config import NoiseConfig
+from herlab.config import GaussianNoiseConfig, NoiseConfig, OUNoiseConfig, require, require_finite
+
+class StationaryOUNoise(OrnsteinUhlenbeckActionNoise):
+    """SB3's Ornstein-Uhlenbeck process, scaled so that its std is ``sigma`` at every step of every episode.
+
+    SB3's process is x_{n+1} = a x_n + s sqrt(dt) N(0, 1) with a = 1 - theta dt; started at 0 its std grows as
+    s sqrt(dt (1 - a^(2n)) / (1 - a^2)) (with SB3's s = 0.2, theta = 0.15, dt = 0.01: 0.02 at step 1, 0.14 at step
+    50). Its stationary std is s sqrt(dt / (1 - a^2)); here s = sigma sqrt((1 - a^2) / dt), so that std is ``sigma``,
+    and each episode starts from the stationary law N(0, sigma^2): every step then has std ``sigma`` exactly, like
+    the Gaussian noise, and only the correlation between steps (a per step) differs.
+    """
+
+    def __init__(self, sigma: float, theta: float, dt: float, dim: int) -> None:
+        decay = 1.0 - theta * dt
+        diffusion = sigma * np.sqrt((1.0 - decay**2) / dt)
+        self.stationary_std = sigma
+        super().__init__(np.zeros(dim), diffusion * np.ones(dim), theta=theta, dt=dt)
+
+    def reset(self) -> None:
+        # SB3's process draws from numpy's global RNG, seeded per run; the start does too
+        self.noise_prev = self.stationary_std * np.random.normal(size=self._mu.shape)
+
+
+def _ou(cfg: OUNoiseConfig, dim: int) -> ActionNoise:
+    if cfg.parameterization == "sb3":
+        return OrnsteinUhlenbeckActionNoise(np.zeros(dim), cfg.sigma * np.ones(dim), theta=cfg.theta, dt=cfg.dt)
+    return StationaryOUNoise(cfg.sigma, cfg.theta, cfg.dt, dim)
+
 
 NoiseBuilder = Callable[[NoiseConfig, int], Optional[ActionNoise]]
 
 NOISES: Dict[str, NoiseBuilder] = {
     "gaussian": lambda cfg, dim: NormalActionNoise(np.zeros(dim), cfg.sigma * np.ones(dim)),
-    "ou": lambda cfg, dim: OrnsteinUhlenbeckActionNoise(
-        np.zeros(dim), cfg.sigma * np.ones(dim), theta=cfg.theta, dt=cfg.dt
-    ),
+    "ou": _ou,
     "none": lambda cfg, dim: None,
 }
+OU_PARAMETERIZATIONS = ("stationary", "sb3")
+
+
+def check_noise_config(cfg: NoiseConfig, discrete: bool) -> None:
+    """Refuse noise values that no type can; ``discrete``: the algorithm acts in discrete actions (DQN)."""
+    require(cfg.name in NOISES, "noise.name", cfg.name, f"one of {sorted(NOISES)}, chosen as the option (noise=NAME)")
+    require(0.0 <= cfg.random_eps <= 1.0, "noise.random_eps", cfg.random_eps, "a number in [0, 1]")
+    if discrete:
+        require(cfg.name == "none", "noise", cfg.name,
+                "'none' with algo=dqn (discrete actions take no action noise; noise.random_eps is DQN's epsilon)")
+    if isinstance(cfg, (GaussianNoiseConfig, OUNoiseConfig)):
+        require_finite(cfg.sigma, "noise.sigma", 0.0)
+    if isinstance(cfg, OUNoiseConfig):
+        require(cfg.parameterization in OU_PARAMETERIZATIONS, "noise.parameterization", cfg.parameterization,
+                f"one of {list(OU_PARAMETERIZATIONS)}")
+        require_finite(cfg.dt, "noise.dt", 0.0, inclusive=False)
+        require_finite(cfg.theta, "noise.theta", 0.0)
+        if cfg.parameterization == "stationary":
+            # a stationary law exists only for 0 < 1 - theta dt < 1
+            require(0.0 < cfg.theta * cfg.dt < 1.0, "noise.theta", cfg.theta,
+                    f"a number with 0 < theta * dt < 1 (dt={cfg.dt}) for parameterization=stationary, or "
+                    "noise.parameterization=sb3")
 
 
 class Exploration:

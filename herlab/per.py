@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from stable_baselines3.common.utils import LinearSchedule
 
-from herlab.buffer import Draw, GoalBatch, ReplayBuffer
+from herlab.replay import Draw, GoalBatch, ReplayBuffer
 from herlab.config import BufferConfig
 from herlab.env import GoalTask
 from herlab.segment_tree import SumMinTree

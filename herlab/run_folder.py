@@ -1,19 +1,30 @@
-"""What a run writes: ``metrics.csv`` (one row per epoch, flushed when the epoch ends) and ``run.json`` (status,
-final success rate, package versions, error). Hydra writes the resolved config to ``.hydra/`` beside them.
+"""What a run writes in its folder: ``metrics.csv`` (one row per epoch, flushed when the epoch ends), ``run.json``
+(status, final success rate, package versions, error), ``config.yaml`` (herlab's copy of the run's resolved config)
+and ``run.lock`` (held by the process that trains the run). Hydra writes its own ``.hydra/`` beside them; Hydra
+writes it before herlab runs, also for a rerun herlab then refuses, so herlab's ``config.yaml`` is the one that says
+which config the folder's results belong to.
+
+Every fault herlab knows how to explain is a :class:`RunFolderError`, whose message is one line naming the file,
+what is wrong and what to type. ``restart=true`` discards what the folder holds and trains the run from scratch.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
+import fcntl
 import hashlib
 import json
 import os
+import socket
 import traceback
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
-from typing import Optional
+from typing import Iterator, Optional
+
+from omegaconf import OmegaConf
 
 METRICS_COLUMNS = (
     "epoch",
@@ -28,21 +39,49 @@ METRICS_COLUMNS = (
     "wall_s",
 )
 VERSIONED_PACKAGES = ("herlab", "torch", "stable-baselines3", "gymnasium", "gymnasium-robotics", "mujoco", "hydra-core")
+CONFIG_COPY = "config.yaml"
+LOCK = "run.lock"
+RESTART_HINT = "rerun with restart=true to train this run from scratch"
 
 
-class RunFolderMismatch(RuntimeError):
-    """The folder already holds a run of another config."""
+class RunFolderError(RuntimeError):
+    """A known fault of a run folder; the message is one line: which file, what is wrong, what to type."""
+
+
+class RunFolderMismatch(RunFolderError):
+    """The folder already holds a run of another config (or of the same one, but refused: fewer epochs, or more
+    epochs without a checkpoint to continue from). The folder is left as it is."""
+
+
+class RunFolderBusy(RunFolderError):
+    """Another process holds the folder's lock: it is training this run now. The folder is left as it is."""
+
+
+class RunFolderCorrupt(RunFolderError):
+    """What the folder holds cannot be continued (a damaged checkpoint, one of another config, metrics rows lost);
+    an unfinished run is marked failed with this reason."""
 
 
 # Keys that change how a run is shown or scheduled, never its results.
-NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env")
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart")
+
+
+def _digest(values: dict) -> str:
+    text = json.dumps(values, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def config_hash(cfg) -> str:
     """A digest of everything in the config that can change a run's results."""
+    return _digest({k: v for k, v in dataclasses.asdict(cfg).items() if k not in NON_RESULT_KEYS})
+
+
+def identity_hash(cfg) -> str:
+    """:func:`config_hash` without ``budget.epochs``: two configs with the same identity are the same run trained
+    for more or fewer epochs, so a finished run can be continued to more epochs in its own folder."""
     values = {k: v for k, v in dataclasses.asdict(cfg).items() if k not in NON_RESULT_KEYS}
-    text = json.dumps(values, sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    values["budget"] = {k: v for k, v in values["budget"].items() if k != "epochs"}
+    return _digest(values)
 
 
 def package_versions() -> dict:
@@ -59,6 +98,16 @@ def _now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
+def one_line(err: BaseException, limit: int = 160) -> str:
+    """An exception as ``Type: first sentence of its message``, for one-line error messages (torch explains a
+    damaged file in a paragraph)."""
+    lines = str(err).strip().splitlines()
+    if not lines:
+        return type(err).__name__
+    text = lines[0].split(". ")[0]
+    return f"{type(err).__name__}: {text[:limit]}"
+
+
 class RunFolder:
     """The files of one run in ``path`` (usually Hydra's output folder)."""
 
@@ -66,12 +115,86 @@ class RunFolder:
         self.path = Path(path)
         self.metrics_path = self.path / "metrics.csv"
         self.info_path = self.path / "run.json"
+        self.config_path = self.path / CONFIG_COPY
+        self.lock_path = self.path / LOCK
         self.info: dict = {}
 
-    def read_info(self) -> Optional[dict]:
-        return read_info(self.path)
+    @contextlib.contextmanager
+    def locked(self) -> Iterator[None]:
+        """Hold the folder's lock for the block: a second process started on the same folder is refused at once
+        (:class:`RunFolderBusy`) instead of writing the same files. ``flock`` locks are released by the kernel when
+        the holder exits, however it exits, so a killed run leaves no stale lock (the file itself stays; removing
+        it would let a third process lock a new file while the second still holds the old one). Not reliable on
+        network file systems that do not support ``flock``."""
+        self.path.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.read(fd, 200).decode(errors="replace").strip() or "another process"
+            os.close(fd)
+            raise RunFolderBusy(
+                f"{self.path} is in use by {holder} (lock {self.lock_path}): wait for that run to end, or give "
+                "this one another folder (hydra.run.dir=... or hydra.sweep.dir=...)"
+            ) from None
+        try:
+            # Who holds it, for the message of a process that is refused.
+            os.ftruncate(fd, 0)
+            os.write(fd, f"herlab pid {os.getpid()} on {socket.gethostname()}\n".encode())
+            yield
+        finally:
+            os.close(fd)  # releases the lock
 
-    def start(self, cfg, digest: str) -> None:
+    def read_info(self) -> Optional[dict]:
+        try:
+            return read_info(self.path)
+        except ValueError as err:  # json.JSONDecodeError
+            raise RunFolderCorrupt(f"{self.info_path} is not valid JSON ({one_line(err)}); {RESTART_HINT}") from None
+
+    def discard(self) -> None:
+        """``restart=true``: remove what an earlier run left here (Hydra's ``.hydra/`` is the new run's already)."""
+        for name in ("metrics.csv", "metrics.csv.tmp", "run.json", "run.json.tmp", CONFIG_COPY, CONFIG_COPY + ".tmp",
+                     "checkpoint.pt", "checkpoint.tmp"):
+            (self.path / name).unlink(missing_ok=True)
+
+    def write_config(self, config) -> None:
+        """herlab's copy of the run's config: a DictConfig (what the Hydra job received) or a typed Config, saved
+        resolved in the shape of Hydra's ``.hydra/config.yaml``. Written when the run starts, resumes or is
+        extended, never when it is refused, so it always names the config of the results beside it."""
+        node = config if OmegaConf.is_config(config) else OmegaConf.structured(config)
+        tmp = self.config_path.with_suffix(".yaml.tmp")
+        OmegaConf.save(node, tmp, resolve=True)
+        os.replace(tmp, self.config_path)
+
+    def read_config(self) -> Optional[dict]:
+        """herlab's copy of the config of the run in this folder, if it wrote one."""
+        if not self.config_path.exists():
+            return None
+        return OmegaConf.to_container(OmegaConf.load(self.config_path))
+
+    def complete_rows(self) -> Optional[int]:
+        """Metrics rows ending in a newline (a torn last line is not counted); None without a metrics.csv."""
+        if not self.metrics_path.exists():
+            return None
+        with open(self.metrics_path, newline="") as f:
+            lines = f.read().splitlines(keepends=True)
+        return max(0, sum(1 for line in lines if line.endswith("\n")) - 1)
+
+    def check_rows(self, rows: int) -> None:
+        """Refuse to continue a checkpoint of ``rows`` epochs unless metrics.csv holds at least those rows."""
+        have = self.complete_rows()
+        if have is None:
+            raise RunFolderCorrupt(
+                f"{self.metrics_path} is missing, so the metrics of the {rows} epochs in checkpoint.pt are lost; "
+                f"{RESTART_HINT}"
+            )
+        if have < rows:
+            raise RunFolderCorrupt(
+                f"{self.metrics_path} has {have} complete rows, fewer than the {rows} epochs in checkpoint.pt, so "
+                f"metrics rows are lost; {RESTART_HINT}"
+            )
+
+    def start(self, cfg, digest: str, identity: str) -> None:
         """A new run: a metrics.csv with only its header, run.json ``running``."""
         self.path.mkdir(parents=True, exist_ok=True)
         with open(self.metrics_path, "w", newline="") as f:
@@ -79,30 +202,39 @@ class RunFolder:
         self.info = {
             "status": "running",
             "final_success_rate": None,
+            "epochs": cfg.budget.epochs,
             "epochs_completed": 0,
             "seed": cfg.seed,
             "torch_threads": cfg.torch_threads,
             "config_hash": digest,
+            "identity_hash": identity,
             "started": _now(),
             "finished": None,
             "resumed": [],
+            "extended": [],
             "versions": package_versions(),
             "error": None,
         }
         self._write_info()
 
-    def resume(self, cfg, digest: str, rows: int) -> None:
+    def resume(self, cfg, digest: str, identity: str, rows: int) -> None:
         """Continue a run from a checkpoint after ``rows`` epochs: metrics.csv is cut back to exactly those rows,
-        which drops a row written after the checkpoint and any half-written line."""
+        which drops a row written after the checkpoint and any half-written line. When ``budget.epochs`` differs
+        from the run's, the run is extended (or, unfinished, given fewer epochs): run.json records it."""
+        self.check_rows(rows)
         with open(self.metrics_path, newline="") as f:
             lines = f.read().splitlines(keepends=True)
-        if len(lines) < rows + 1:
-            raise RuntimeError(f"{self.metrics_path} has {len(lines) - 1} rows, its checkpoint {rows}: cannot resume")
         tmp = self.metrics_path.with_suffix(".csv.tmp")
         tmp.write_text("".join(lines[: rows + 1]))
         os.replace(tmp, self.metrics_path)
         self.info = read_info(self.path) or {}
-        self.info.update(status="running", epochs_completed=rows, config_hash=digest, error=None, finished=None)
+        planned = self.info.get("epochs")
+        if planned is not None and planned != cfg.budget.epochs:
+            self.info.setdefault("extended", []).append(
+                {"at": _now(), "from_epochs": planned, "to_epochs": cfg.budget.epochs, "epochs_completed": rows}
+            )
+        self.info.update(status="running", epochs=cfg.budget.epochs, epochs_completed=rows, config_hash=digest,
+                         identity_hash=identity, error=None, finished=None, final_success_rate=None)
         self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows})
         self.info["versions"] = package_versions()
         self._write_info()
@@ -128,6 +260,10 @@ class RunFolder:
         self._write_info()
 
     def fail(self, err: BaseException) -> None:
+        """Mark the run failed with ``err``; also before the run started here (a fault found in what an earlier
+        session left), when this object has not read run.json yet."""
+        if not self.info:
+            self.info = read_info(self.path) or {}
         self.info.update(
             status="failed",
             finished=_now(),
@@ -145,3 +281,24 @@ class RunFolder:
 def read_info(path: Path) -> Optional[dict]:
     info = Path(path) / "run.json"
     return json.loads(info.read_text()) if info.exists() else None
+
+
+def config_differences(old: dict, new: dict, limit: int = 3) -> str:
+    """The result keys whose values differ between two nested configs, as ``key: old -> new``, for the message
+    that refuses a rerun of another config in a folder."""
+
+    def flat(node, prefix=""):
+        out = {}
+        for key, value in (node or {}).items():
+            if isinstance(value, dict):
+                out.update(flat(value, f"{prefix}{key}."))
+            else:
+                out[f"{prefix}{key}"] = value
+        return out
+
+    before, after = flat(old), flat(new)
+    keys = [k for k in sorted(set(before) | set(after)) if k not in NON_RESULT_KEYS and before.get(k) != after.get(k)]
+    parts = [f"{k}: {before.get(k)!r} -> {after.get(k)!r}" for k in keys[:limit]]
+    if len(keys) > limit:
+        parts.append(f"and {len(keys) - limit} more")
+    return ", ".join(parts)

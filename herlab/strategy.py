@@ -19,6 +19,8 @@ from typing import Callable, Dict, Tuple
 
 import numpy as np
 
+from herlab.config import StrategyConfig, require
+
 IndexPair = Tuple[np.ndarray, np.ndarray]
 # sample_transitions(n) -> (episode, t): n transitions drawn uniformly from the whole buffer
 TransitionSampler = Callable[[int], IndexPair]
@@ -45,3 +47,7 @@ def random(ep: np.ndarray, t: np.ndarray, lengths: np.ndarray, rng: np.random.Ge
 GoalStrategy = Callable[[np.ndarray, np.ndarray, np.ndarray, np.random.Generator, TransitionSampler], IndexPair]
 
 STRATEGIES: Dict[str, GoalStrategy] = {"final": final, "future": future, "episode": episode, "random": random}
+
+
+def check_strategy_config(cfg: StrategyConfig) -> None:
+    require(cfg.name in STRATEGIES, "strategy.name", cfg.name, f"one of {sorted(STRATEGIES)}")

@@ -4,10 +4,22 @@ It builds everything from a validated :class:`~herlab.config.Config` and writes 
 :class:`~herlab.run_folder.RunFolder`. It never asks which buffer or algorithm it drives.
 
 After every epoch it writes the metrics row, then a checkpoint (networks, optimizers, normalizer, replay buffer
-with priorities, every RNG state, the number of rows written). Started again on the same folder, a run that
-completed with the same config is skipped, and an interrupted one continues from its last checkpoint: its
-metrics.csv is cut back to the checkpoint's rows, so no row is duplicated, missing or torn, and the continued run
-writes the same rows an uninterrupted one would.
+with priorities, every RNG state, the number of rows written, the config's hashes, the gradient steps of the
+buffer's beta schedule). Started again on the same folder (``train`` holds the folder's ``run.lock`` throughout, so
+a second process on it is refused at once):
+
+- a run that completed with the same config is skipped;
+- an interrupted one continues from its last checkpoint: its metrics.csv is cut back to the checkpoint's rows, so no
+  row is duplicated, missing or torn, and the continued run writes the same rows an uninterrupted one would;
+- a run of the same config but another ``budget.epochs`` is extended from its checkpoint to the new number of epochs
+  (run.json records it; PER's and HGR's beta keep the schedule the run started with, so beta stays 1 past its
+  original end); fewer epochs than it has trained, or more without a checkpoint, are refused;
+- a run of another config is refused, and the folder left as it is;
+- a checkpoint that torch cannot read, one of another config, or a metrics.csv with fewer rows than the checkpoint
+  is refused with a one-line message, and an unfinished run is marked failed with it.
+
+``restart=true`` discards what the folder holds (metrics.csv, checkpoint.pt, run.json, herlab's config.yaml) and
+trains the run from scratch: what each of those messages tells the user to type.
 """
 
 from __future__ import annotations
@@ -17,21 +29,33 @@ import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Sequence, Tuple
 
 import gymnasium as gym
 import numpy as np
 import torch as th
+from omegaconf import OmegaConf
 from tqdm import tqdm
 
 from herlab.algo import ALGOS, GoalAgent, TrainStats, build_agent
-from herlab.buffer import Episode, build_buffer
+from herlab.buffer import build_buffer
+from herlab.replay import Episode
 from herlab.config import Config, Seeding
 from herlab.env import GoalTask, make_task
 from herlab.noise import Exploration
-from herlab.run_folder import RunFolder, RunFolderMismatch, config_hash
+from herlab.per import AnnealedExponent
+from herlab.run_folder import (
+    RESTART_HINT,
+    RunFolder,
+    RunFolderCorrupt,
+    RunFolderError,
+    RunFolderMismatch,
+    config_differences,
+    config_hash,
+    identity_hash,
+    one_line,
+)
 
-EVAL_SEED_OFFSET = 1_000_003  # the eval env draws its own episodes, never the training env's
 CHECKPOINT = "checkpoint.pt"
 
 
@@ -71,16 +95,26 @@ class RngStateWrapper(gym.Wrapper):
             generator.bit_generator.state = state
 
 
-def make_vector_env(task: GoalTask, n_envs: int, kind: str, seed: int) -> gym.vector.VectorEnv:
-    """``n_envs`` copies of the task stepped together, in this process (``sync``) or in subprocesses (``async``).
+def env_seeds(env_seed: int, n_envs: int) -> Tuple[List[int], List[int]]:
+    """The seeds of a run's ``n_envs`` training envs and ``n_envs`` eval envs, all spawned from its env seed.
+
+    Spawned (numpy's ``SeedSequence``), not counted up from it: with ``seed + i`` env 1 of seed 0 and env 0 of
+    seed 1 would draw the same goals. Spawned streams of different runs' seeds do not coincide."""
+    train, evaluate = np.random.SeedSequence(env_seed).spawn(2)
+    return tuple([int(s.generate_state(1)[0]) for s in group.spawn(n_envs)] for group in (train, evaluate))
+
+
+def make_vector_env(task: GoalTask, n_envs: int, kind: str, seeds: Sequence[int]) -> gym.vector.VectorEnv:
+    """``n_envs`` copies of the task stepped together, in this process (``sync``) or in subprocesses (``async``),
+    env i seeded with ``seeds[i]``.
     Autoreset is off: :func:`collect_episodes` resets envs itself, so every episode starts at a cycle boundary.
     ``copy=False``: the vector env hands out its own observation arrays, which it overwrites at the next step;
     :func:`collect_episodes` copies what it keeps, so the vector env's deep copy of every observation is spared."""
     factories = [lambda i=i: RngStateWrapper(task.make(), i) for i in range(n_envs)]
     vector_class = gym.vector.AsyncVectorEnv if kind == "async" else gym.vector.SyncVectorEnv
     venv = vector_class(factories, copy=False, autoreset_mode=gym.vector.AutoresetMode.DISABLED)
-    venv.reset(seed=[seed + i for i in range(n_envs)])
-    venv.action_space.seed(seed)
+    venv.reset(seed=list(seeds))
+    venv.action_space.seed(seeds[0])
     return venv
 
 
@@ -172,8 +206,9 @@ class Trainer:
         exploration = Exploration(cfg.noise, action_dim, discrete, self.rng, n_envs=cfg.n_envs)
         self.agent = build_agent(cfg.algo, self.task, self.buffer, exploration, seed=seeds.torch)
         np.random.seed(seeds.numpy % 2**32)  # SB3's noise processes draw from numpy's global RNG
-        self.train_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, seeds.env)
-        self.eval_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, seeds.env + EVAL_SEED_OFFSET)
+        train_seeds, eval_seeds = env_seeds(seeds.env, cfg.n_envs)
+        self.train_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, train_seeds)
+        self.eval_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, eval_seeds)
         self.epoch = 0  # epochs completed
         self.env_steps = 0
         self.wall_s = 0.0  # training time of earlier sessions of this run
@@ -186,8 +221,8 @@ class Trainer:
         stats: List[TrainStats] = []
         for cycle in range(budget.cycles):
             for episode in collect_episodes(self.train_env, self.agent, self.task, budget.episodes_per_cycle, True):
-                self.buffer.add_episode(episode)
-                self.agent.normalizer.update(episode)
+                slot = self.buffer.add_episode(episode)
+                self.agent.normalizer.update(episode, self.buffer, slot)
                 self.env_steps += episode.length
                 train_successes.append(episode.success)
             if budget.batches_per_cycle > 0:
@@ -239,9 +274,17 @@ class Trainer:
         self.train_env.call("set_rng_state", state["train_env_rng"])
         self.eval_env.call("set_rng_state", state["eval_env_rng"])
 
-    def save_checkpoint(self, path: Path, config_digest: str) -> None:
+    def save_checkpoint(self, path: Path, config_digest: str, identity_digest: str) -> None:
+        """The trainer's state with the hashes that tell which run it belongs to (:func:`load_checkpoint` checks
+        them) and the gradient steps of the buffer's beta schedule (PER, HGR), which an extended run keeps."""
         tmp = path.with_suffix(".tmp")
-        th.save({"config_hash": config_digest, **self.state_dict()}, tmp)
+        state = {
+            "config_hash": config_digest,
+            "identity_hash": identity_digest,
+            "total_batches": getattr(self.buffer, "total_batches", None),
+            **self.state_dict(),
+        }
+        th.save(state, tmp)
         os.replace(tmp, path)  # a reader sees the old checkpoint or the new one, never half of one
 
     def close(self) -> None:
@@ -249,29 +292,99 @@ class Trainer:
         self.eval_env.close()
 
 
-def train(cfg: Config, run_dir: Path) -> RunResult:
-    """Train (or finish, or skip) the run described by ``cfg`` in the run folder ``run_dir``."""
-    folder = RunFolder(run_dir)
-    digest = config_hash(cfg)
-    info = folder.read_info()
-    if info is not None and info.get("config_hash") not in (None, digest):
-        raise RunFolderMismatch(
-            f"{run_dir} holds a run of another config (hash {info.get('config_hash')}, this one {digest}); "
-            "choose another folder (hydra.run.dir / hydra.sweep.dir) instead of overwriting it"
-        )
-    if info is not None and info.get("status") == "completed":
-        return RunResult(info["final_success_rate"], folder.path, info["epochs_completed"], skipped=True)
-
-    trainer = Trainer(cfg)
-    checkpoint_path = folder.path / CHECKPOINT
-    if cfg.checkpoint and info is not None and checkpoint_path.exists():
-        state = th.load(checkpoint_path, weights_only=False)
-        trainer.load_state_dict(state)
-        folder.resume(cfg, digest, rows=trainer.epoch)
-    else:
-        folder.start(cfg, digest)
+def load_checkpoint(path: Path, identity: str, digest: str) -> dict:
+    """The trainer state saved in ``path``; :class:`RunFolderCorrupt` when torch cannot read it (truncated, not a
+    checkpoint) or it belongs to another run: its identity hash (:func:`identity_hash`, the config without
+    ``budget.epochs``) must be this run's, or, in a checkpoint older than identity hashes, its config hash."""
     try:
-        result = _fit(trainer, folder, checkpoint_path, digest)
+        state = th.load(path, weights_only=False)
+    except Exception as err:  # torch raises RuntimeError, UnpicklingError, EOFError ... for a damaged file
+        raise RunFolderCorrupt(f"{path} is corrupt or truncated ({one_line(err)}); {RESTART_HINT}") from None
+    if not isinstance(state, dict) or "epoch" not in state:
+        raise RunFolderCorrupt(f"{path} is not a herlab checkpoint; {RESTART_HINT}")
+    if "identity_hash" in state:
+        theirs, ours = state["identity_hash"], identity
+    else:
+        theirs, ours = state.get("config_hash"), digest
+    if theirs != ours:
+        raise RunFolderCorrupt(
+            f"{path} belongs to a run of another config (hash {theirs}, this run's {ours}), so it cannot continue "
+            f"this run; {RESTART_HINT}"
+        )
+    return state
+
+
+def restore_checkpoint(trainer: Trainer, state: dict, path: Path) -> None:
+    """Load ``state`` into ``trainer``, keeping the beta schedule the run started with (:func:`keep_schedule`)."""
+    try:
+        trainer.load_state_dict(state)
+    except (KeyError, IndexError, TypeError, ValueError, RuntimeError) as err:
+        raise RunFolderCorrupt(
+            f"{path} does not fit this run ({one_line(err)}; written by another herlab version?); {RESTART_HINT}"
+        ) from None
+    if state.get("total_batches") is not None:
+        keep_schedule(trainer.buffer, state["total_batches"])
+
+
+def keep_schedule(buffer, total_batches: int) -> None:
+    """PER and HGR anneal beta (and HGR beta') to 1 over the run's gradient steps, which the Trainer counts from
+    ``budget.epochs``. A run extended to more epochs keeps the count it started with: beta stays 1 past the
+    original end instead of dropping back to re-anneal over the new total. Buffers without a schedule are left."""
+    if hasattr(buffer, "total_batches"):
+        buffer.total_batches = total_batches
+    for name in ("beta", "beta_pair"):
+        exponent = getattr(buffer, name, None)
+        if isinstance(exponent, AnnealedExponent):
+            exponent.total_steps = max(1, total_batches)
+
+
+def train(cfg: Config, run_dir: Path, dict_config=None) -> RunResult:
+    """Train (or continue, extend, or skip) the run described by ``cfg`` in the run folder ``run_dir``.
+
+    ``dict_config`` is the DictConfig the Hydra job received, saved as the folder's ``config.yaml`` when the run
+    starts (the typed ``cfg`` is saved without it). Raises a :class:`~herlab.run_folder.RunFolderError` for the
+    faults the module docstring lists, with a one-line message that says what to type.
+    """
+    folder = RunFolder(run_dir)
+    with folder.locked():
+        return _train_locked(cfg, folder, dict_config)
+
+
+def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
+    digest, identity = config_hash(cfg), identity_hash(cfg)
+    checkpoint_path = folder.path / CHECKPOINT
+    if cfg.restart:
+        folder.discard()
+    info = folder.read_info()
+    if info is not None:
+        same_config = info.get("config_hash") in (None, digest)
+        if not same_config and info.get("identity_hash") != identity:
+            raise _mismatch(cfg, folder, info, digest, dict_config)
+        if same_config and info.get("status") == "completed":
+            return RunResult(info["final_success_rate"], folder.path, info["epochs_completed"], skipped=True)
+        if not same_config:
+            _check_new_epochs(cfg, folder, info, checkpoint_path)
+
+    state = None
+    if info is not None and cfg.checkpoint and checkpoint_path.exists():
+        try:
+            state = load_checkpoint(checkpoint_path, identity, digest)
+            folder.check_rows(state["epoch"])
+        except RunFolderCorrupt as err:
+            _fail_unless_completed(folder, info, err)
+            raise
+    trainer = Trainer(cfg)
+    try:
+        if state is not None:
+            restore_checkpoint(trainer, state, checkpoint_path)
+            folder.resume(cfg, digest, identity, rows=trainer.epoch)
+        else:
+            folder.start(cfg, digest, identity)
+        folder.write_config(dict_config if dict_config is not None else cfg)
+        result = _fit(trainer, folder, checkpoint_path, digest, identity)
+    except RunFolderError as err:  # found in what an earlier session left, before this one wrote anything
+        _fail_unless_completed(folder, info or {}, err)
+        raise
     except BaseException as err:
         folder.fail(err)
         raise
@@ -281,7 +394,51 @@ def train(cfg: Config, run_dir: Path) -> RunResult:
     return result
 
 
-def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str) -> RunResult:
+def _fail_unless_completed(folder: RunFolder, info: dict, err: RunFolderError) -> None:
+    """An unfinished run that cannot continue is marked failed with the reason. A completed run keeps its status:
+    its results stand, only the extension asked of it is refused."""
+    if info.get("status") != "completed":
+        folder.fail(err)
+
+
+def _mismatch(cfg: Config, folder: RunFolder, info: dict, digest: str, dict_config) -> RunFolderMismatch:
+    """The refusal of a config other than the folder's run, naming what differs when herlab's config copy is there."""
+    old = folder.read_config()
+    differs = ""
+    if old is not None:
+        node = dict_config if dict_config is not None else OmegaConf.structured(cfg)
+        differs = config_differences(old, OmegaConf.to_container(node, resolve=True, enum_to_str=True))
+    what = f"differs in {differs}" if differs else f"config hash {info.get('config_hash')}, this config's {digest}"
+    return RunFolderMismatch(
+        f"{folder.path} holds a run of another config ({what}); give this run another folder (hydra.run.dir=... or "
+        "hydra.sweep.dir=...), or add restart=true to discard that run and train this config there"
+    )
+
+
+def _check_new_epochs(cfg: Config, folder: RunFolder, info: dict, checkpoint_path: Path) -> None:
+    """The folder's run has this config but another ``budget.epochs``: it is continued from its checkpoint to the
+    new number, unless that would drop epochs it has trained or there is no checkpoint to continue from."""
+    trained, epochs = info.get("epochs_completed", 0), cfg.budget.epochs
+    scratch = "or add restart=true to discard it and train this config from scratch there"
+    if epochs < trained:
+        raise RunFolderMismatch(
+            f"{folder.path} holds this run trained for {trained} epochs, more than budget.epochs={epochs}: use "
+            f"budget.epochs={trained} or more to continue it, another folder (hydra.run.dir=...), {scratch}"
+        )
+    if not checkpoint_path.exists():
+        raise RunFolderMismatch(
+            f"{folder.path} holds this run trained for {trained} epochs but no {CHECKPOINT} (it ran with "
+            f"checkpoint=false), so budget.epochs={epochs} cannot continue it: use another folder "
+            f"(hydra.run.dir=...), {scratch}"
+        )
+    if not cfg.checkpoint:
+        raise RunFolderMismatch(
+            f"{folder.path} holds this run trained for {trained} epochs; budget.epochs={epochs} continues it from "
+            f"{checkpoint_path}, which checkpoint=false does not read: drop checkpoint=false, {scratch}"
+        )
+
+
+def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str, identity: str) -> RunResult:
     cfg = trainer.cfg
     budget = cfg.budget
     bar = tqdm(
@@ -297,7 +454,7 @@ def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str
         success_rate = row["success_rate"]
         folder.append_metrics(**row)
         if cfg.checkpoint:
-            trainer.save_checkpoint(checkpoint_path, digest)
+            trainer.save_checkpoint(checkpoint_path, digest, identity)
         bar.set_postfix(success=f"{success_rate:.2f}")
     bar.close()
     if trainer.epoch > 0 and math.isnan(success_rate):

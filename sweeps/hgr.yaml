@@ -1,9 +1,10 @@
 # @package _global_
 # Question: does ranking episodes and hindsight goals (HGR) beat HER and PER in sample efficiency?
-# Source: the HGR presentation (seed 001): HER vs PER vs HGR on Reach, Push and PickAndPlace, 50 gradient steps
-# per cycle. The authors' FetchPush setting (alpha 0.8, beta0 0.5, alpha' 0) is one override away:
-# buffer.alpha=0.8 buffer.beta0=0.5 buffer.alpha_pair=0.
-# Run: python -m herlab +sweep=hgr
+# Source: the HGR presentation (seed 001): HER vs PER vs HGR on Reach, Push and PickAndPlace; each task with the
+# HGR authors' settings (github.com/tunglm2203/hgr, baselines/baselines/her/experiment/config.py and README.md).
+# Per task, conf/preset_task/hgr.yaml refines budget=hgr (epochs, cycles, batches per cycle, for all three buffers)
+# and buffer=hgr (alpha, beta0, alpha', weight_norm; FetchPush 0.8, 0.5, 0, global). The command line beats both.
+# Run: python -m herlab +sweep=hgr   (FetchSlide too: python -m herlab +sweep=hgr hydra.sweeper.params.env=fetch_slide)
 defaults:
   - override /budget: hgr
 

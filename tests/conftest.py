@@ -13,6 +13,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
 from herlab.config import Config, register, to_config
+from herlab.validation import validate
 
 REPO = Path(__file__).resolve().parent.parent
 CONF = REPO / "conf"
@@ -30,7 +31,9 @@ def compose_cfg(overrides: List[str] = ()):
 
 def typed_cfg(overrides: List[str] = ()) -> Config:
     """The validated typed config of those overrides."""
-    return to_config(compose_cfg(overrides))
+    config = to_config(compose_cfg(overrides))
+    validate(config)
+    return config
 
 
 def group_options(group: str) -> List[str]:

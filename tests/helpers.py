@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
-from herlab.buffer import Episode
+from herlab.replay import Episode
 from herlab.env import GoalTask
 
 
@@ -23,7 +23,6 @@ def line_task(max_steps: int = 5, terminates_on_success: bool = False) -> GoalTa
         max_steps=max_steps,
         compute_reward=compute_reward,
         terminates_on_success=terminates_on_success,
-        sparse=True,
     )
 
 

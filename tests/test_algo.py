@@ -9,8 +9,8 @@ from stable_baselines3 import DDPG, DQN, TD3
 
 import herlab.algo
 from herlab.algo import ALGOS, HerlabDDPG, HerlabDQN, HerlabTD3, Normalizer, build_agent
-from herlab.buffer import ReplayBuffer
-from herlab.config import AlgoConfig, NoiseConfig
+from herlab.replay import ReplayBuffer
+from herlab.config import AlgoConfig, NoNoiseConfig
 from herlab.env import make_task
 from herlab.noise import Exploration
 
@@ -39,13 +39,14 @@ class RecordingBuffer(ReplayBuffer):
 
 
 def agent_for(algo: str, task=None, **algo_overrides):
-    base = typed_cfg([f"algo={algo}"] + (["env=bit_flip", "noise=none"] if algo == "dqn" else []))
+    base = typed_cfg([f"algo={algo}"] + (["env=bit_flip"] if algo == "dqn" else []))
     cfg = base.algo
     for key, value in algo_overrides.items():
         setattr(cfg, key, value)
     if task is None:
         task = make_task(base.env, discrete=ALGOS[algo].discrete) if algo == "dqn" else line_task(5)
     buffer = RecordingBuffer(task, 1000, "future", 0.8, np.random.default_rng(0))
+    episodes = []
     for n in range(4):
         if algo == "dqn":
             episode = line_episode(5, offset=0.0)
@@ -56,12 +57,13 @@ def agent_for(algo: str, task=None, **algo_overrides):
             episode.action = np.arange(5, dtype=np.float32)[:, None] % task.action_space.n
         else:
             episode = line_episode(5, offset=float(n))
-        buffer.add_episode(episode)
+        episodes.append((episode, buffer.add_episode(episode)))
     action_dim = int(task.action_space.n) if task.discrete else task.action_dim
-    exploration = Exploration(NoiseConfig(name="none", random_eps=0.0), action_dim, task.discrete, np.random.default_rng(0))
+    exploration = Exploration(NoNoiseConfig(random_eps=0.0), action_dim, task.discrete, np.random.default_rng(0))
     agent = build_agent(cfg, task, buffer, exploration, seed=0)
-    for n in range(4):
-        agent.normalizer.update(line_episode(5, offset=float(n))) if algo != "dqn" else None
+    if algo != "dqn":
+        for episode, slot in episodes:
+            agent.normalizer.update(episode, buffer, slot)
     return agent, buffer
 
 
@@ -320,3 +322,44 @@ def test_adam_step_is_optimizer_step(optimizer_class, options):
     assert state.keys() == ref_state.keys() and len(state) == 4  # idle never stepped, so it has no state
     for key in state:
         assert all(th.equal(state[key][k], ref_state[key][k]) for k in state[key])
+
+
+def test_dense_and_sparse_rewards_are_clipped_alike():
+    """The shaped preset's arms differ only in the reward: baselines clips both to [-1/(1-gamma), 0]."""
+    bounds = {}
+    for env in ("fetch_push", "fetch_push_dense"):
+        cfg = typed_cfg([f"env={env}"])
+        task = make_task(cfg.env, discrete=False)
+        buffer = ReplayBuffer(task, 1000, "future", 0.8, np.random.default_rng(0))
+        exploration = Exploration(NoNoiseConfig(random_eps=0.0), task.action_dim, False, np.random.default_rng(0))
+        bounds[env] = build_agent(cfg.algo, task, buffer, exploration, seed=0).model.target_bounds
+    assert bounds["fetch_push"] == bounds["fetch_push_dense"] == (pytest.approx(-50.0), 0.0)
+
+
+@pytest.mark.parametrize("relabel_probability", [0.0, 0.8])
+def test_normalizer_learns_from_relabeled_transitions_by_default(relabel_probability):
+    """baselines' rule: the goal statistics are those of the goals the learner is trained on, so they follow k;
+    the state statistics are those of s_0 .. s_{L-1}. Desired goals are -100, achieved goals 0 .. 50."""
+    cfg = typed_cfg([]).algo
+    assert cfg.normalizer_update == "relabeled"
+    task = line_task(50)
+    buffer = ReplayBuffer(task, 100_000, "future", relabel_probability, np.random.default_rng(0))
+    normalizer = herlab.algo.ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
+    for n in range(200):
+        episode = line_episode(50)
+        normalizer.update(episode, buffer, buffer.add_episode(episode))
+    # a future goal of t ~ U{0..49} is s_i, i ~ U{t+1..50}: E[i] = (51 + 24.5) / 2 = 37.75
+    relabeled_share = (normalizer.goal.stats.mean[0] + 100.0) / (100.0 + 37.75)
+    assert abs(relabeled_share - relabel_probability) < 0.02
+    assert abs(normalizer.obs.stats.mean[0] - 24.5) < 0.5  # s_0 .. s_49, never s_50
+
+
+def test_normalizer_episode_rule_folds_in_the_raw_episode():
+    cfg = typed_cfg(["algo.normalizer_update=episode"]).algo
+    task = line_task(50)
+    buffer = ReplayBuffer(task, 10_000, "future", 0.8, np.random.default_rng(0))
+    normalizer = herlab.algo.ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
+    episode = line_episode(50)
+    normalizer.update(episode, buffer, buffer.add_episode(episode))
+    assert normalizer.obs.stats.mean[0] == pytest.approx(25.0, abs=1e-3)  # s_0 .. s_50
+    assert normalizer.goal.stats.mean[0] == pytest.approx((-100.0 * 50 + sum(range(1, 51))) / 100, abs=1e-3)

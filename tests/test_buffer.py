@@ -7,7 +7,7 @@ import pytest
 from scipy import stats
 
 from herlab.buffer import BUFFERS, build_buffer, relabel_probability
-from herlab.config import BufferConfig
+from herlab.config import SCHEMAS
 from herlab.strategy import STRATEGIES
 
 from helpers import line_episode, line_task
@@ -17,7 +17,7 @@ L = 5
 
 def filled(name: str, k: int, strategy: str = "future", task=None, episodes=4):
     task = task or line_task(L)
-    buffer = build_buffer(BufferConfig(name=name, size=1000), task, strategy, k, np.random.default_rng(1))
+    buffer = build_buffer(SCHEMAS["buffer"][name](size=1000), task, strategy, k, np.random.default_rng(1))
     for n in range(episodes):
         buffer.add_episode(line_episode(L, offset=10.0 * n))
     return buffer
@@ -73,7 +73,7 @@ def test_transitions_are_consistent_with_the_stored_episode():
 
 def test_ring_overwrites_the_oldest_episode():
     task = line_task(L)
-    buffer = build_buffer(BufferConfig(name="her", size=3 * L), task, "future", 4, np.random.default_rng(0))
+    buffer = build_buffer(SCHEMAS["buffer"]["her"](size=3 * L), task, "future", 4, np.random.default_rng(0))
     assert buffer.n_slots == 3
     for n in range(5):  # episodes 0..4; slots end with 3, 4, 2
         buffer.add_episode(line_episode(L, offset=10.0 * n))
@@ -87,7 +87,7 @@ def test_ring_overwrites_the_oldest_episode():
 
 def test_sampling_is_uniform_over_transitions_with_unequal_lengths():
     task = line_task(L)
-    buffer = build_buffer(BufferConfig(name="uniform", size=100), task, "future", 0, np.random.default_rng(0))
+    buffer = build_buffer(SCHEMAS["buffer"]["uniform"](size=100), task, "future", 0, np.random.default_rng(0))
     buffer.add_episode(line_episode(1, offset=0.0))
     buffer.add_episode(line_episode(4, offset=10.0))
     ep = buffer.sample(50_000).episode
@@ -99,7 +99,7 @@ def test_sampling_follows_the_stored_episodes_as_they_change():
     """Draws must follow every change of the stored episodes (sampling keeps their cumulative lengths between
     changes): a new episode, a short episode over a long one, and a state loaded into another buffer."""
     task = line_task(L)
-    buffer = build_buffer(BufferConfig(name="uniform", size=2 * L), task, "future", 0, np.random.default_rng(0))
+    buffer = build_buffer(SCHEMAS["buffer"]["uniform"](size=2 * L), task, "future", 0, np.random.default_rng(0))
     buffer.add_episode(line_episode(L, offset=0.0))
     assert set(buffer.sample(500).episode.tolist()) == {0}
     buffer.add_episode(line_episode(L, offset=10.0))
@@ -107,7 +107,7 @@ def test_sampling_follows_the_stored_episodes_as_they_change():
     buffer.add_episode(line_episode(1, offset=20.0))  # over slot 0: 1 of 6 transitions now
     for source in (buffer, None):
         if source is None:  # the same state in a fresh buffer that had sampled its own episodes before
-            other = build_buffer(BufferConfig(name="uniform", size=2 * L), task, "future", 0, np.random.default_rng(1))
+            other = build_buffer(SCHEMAS["buffer"]["uniform"](size=2 * L), task, "future", 0, np.random.default_rng(1))
             other.add_episode(line_episode(L, offset=30.0))
             other.sample(10)
             other.load_state_dict(buffer.state_dict())
@@ -119,7 +119,7 @@ def test_sampling_follows_the_stored_episodes_as_they_change():
 
 
 def test_empty_buffer_and_bad_episode_are_refused():
-    buffer = build_buffer(BufferConfig(name="her", size=100), line_task(L), "future", 4,
+    buffer = build_buffer(SCHEMAS["buffer"]["her"](size=100), line_task(L), "future", 4,
                           np.random.default_rng(0))
     with pytest.raises(RuntimeError, match="empty"):
         buffer.sample(4)

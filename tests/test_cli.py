@@ -20,7 +20,7 @@ def test_single_run_prints_success_and_folder(tmp_path):
 def test_sweep_writes_one_folder_per_run(tmp_path):
     sweep = tmp_path / "sweep"
     result = run_cli(
-        ["-m", "budget=tiny", "buffer=uniform,her", "strategy=final,future", "seed=0,1", f"hydra.sweep.dir={sweep}"],
+        ["-m", "budget=tiny", "buffer=her,per", "strategy=final,future", "seed=0,1", f"hydra.sweep.dir={sweep}"],
         cwd=tmp_path,
         timeout=600,
     )

@@ -8,10 +8,10 @@ from omegaconf.errors import ValidationError
 
 from herlab.config import ConfigError, Seeding, run_name
 
-from conftest import GROUPS, compose_cfg, group_options, run_cli, typed_cfg
+from conftest import GROUPS, REPO, compose_cfg, group_options, run_cli, typed_cfg
 
 # Options that need a partner from another group to make a valid run.
-PARTNERS = {("algo", "dqn"): ["env=bit_flip", "noise=none"]}
+PARTNERS = {("algo", "dqn"): ["env=bit_flip"]}
 
 
 def test_every_group_has_options():
@@ -65,7 +65,21 @@ def test_seeding_values():
         (["env.n_bits=many"], ConfigCompositionException),
         (["seeding=sometimes"], ConfigCompositionException),
         (["unknown_key=1"], ConfigCompositionException),
-        
+        # each option has only its own keys (a schema per option), so Hydra refuses the keys of other options
+        (["algo=ddpg", "algo.max_grad_norm=1"], ConfigCompositionException),
+        (["algo=td3", "algo.max_grad_norm=1"], ConfigCompositionException),
+        (["algo=dqn", "env=bit_flip", "algo.action_l2=1"], ConfigCompositionException),
+        (["algo=dqn", "env=bit_flip", "algo.policy_delay=2"], ConfigCompositionException),
+        (["algo=ddpg", "algo.policy_delay=2"], ConfigCompositionException),
+        (["noise=none", "noise.sigma=0.1"], ConfigCompositionException),
+        (["noise=none", "noise.theta=0.1"], ConfigCompositionException),
+        (["noise=gaussian", "noise.dt=0.1"], ConfigCompositionException),
+        (["buffer=her", "buffer.alpha=0.5"], ConfigCompositionException),
+        (["buffer=uniform", "buffer.beta0=0.5"], ConfigCompositionException),
+        (["buffer=her", "buffer.eps=0.1"], ConfigCompositionException),
+        (["buffer=per", "buffer.alpha_pair=0.5"], ConfigCompositionException),
+        (["env=fetch_push", "env.n_bits=5"], ConfigCompositionException),
+        (["env=bit_flip", "env.sparse=false"], ConfigCompositionException),
     ],
 )
 def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
@@ -78,15 +92,45 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
     [
         (["k=-1"], "k=-1"),
         (["env=bit_flip", "env.n_bits=0"], "env.n_bits=0"),
-        (["algo=dqn", "noise=none"], "fetch_reach"),  # DQN on a continuous-action env
+        (["algo=dqn"], "fetch_reach"),  # DQN on a continuous-action env
         (["algo=ddpg", "env=bit_flip", "env.continuous=false"], "env.continuous=False"),  # and the reverse
         (["env.id=FetchNowhere-v9"], "env.id='FetchNowhere-v9'"),
-        (["algo=dqn", "env=bit_flip"], "noise='gaussian'"),
-        (["algo.policy_delay=2"], "algo.policy_delay=2"),
+        (["algo=dqn", "env=bit_flip", "noise=gaussian"], "noise='gaussian'"),
+        (["algo=td3", "algo.policy_delay=0"], "algo.policy_delay=0"),
         (["budget.epochs=0"], "budget.epochs=0"),
         (["noise.random_eps=1.5"], "noise.random_eps=1.5"),
         (["algo.gamma=1.0"], "algo.gamma=1.0"),
         (["buffer.size=10"], "buffer.size=10"),
+        (["seed=-1"], "seed=-1"),
+        (["seed=4294967296"], "seed=4294967296"),
+        (["algo=dqn", "env=bit_flip", "algo.max_grad_norm=-1"], "algo.max_grad_norm=-1.0"),
+        (["algo.clip_obs=-1"], "algo.clip_obs=-1.0"),
+        (["algo.norm_clip=-1"], "algo.norm_clip=-1.0"),
+        (["algo.norm_eps=-0.01"], "algo.norm_eps=-0.01"),
+        (["algo.action_l2=-1"], "algo.action_l2=-1.0"),
+        (["algo.normalizer_update=sometimes"], "algo.normalizer_update='sometimes'"),
+        (["algo=td3", "algo.target_policy_noise=-0.2"], "algo.target_policy_noise=-0.2"),
+        (["algo=td3", "algo.target_noise_clip=-0.5"], "algo.target_noise_clip=-0.5"),
+        (["noise=ou", "noise.theta=-0.15"], "noise.theta=-0.15"),
+        (["noise=ou", "noise.dt=0"], "noise.dt=0.0"),
+        (["noise=ou", "noise.parameterization=other"], "noise.parameterization='other'"),
+        (["noise.sigma=inf"], "noise.sigma=inf"),
+        (["noise=ou", "noise.sigma=nan"], "noise.sigma=nan"),
+        (["buffer=per", "buffer.eps=inf"], "buffer.eps=inf"),
+        (["buffer=hgr", "buffer.eps=0"], "buffer.eps=0.0"),
+        (["buffer=hgr", "buffer.original_goal=never"], "buffer.original_goal='never'"),
+        (["buffer=hgr", "buffer.weight_norm=local"], "buffer.weight_norm='local'"),
+        (["algo.learning_rate=inf"], "algo.learning_rate=inf"),
+        (["algo.learning_rate=0"], "algo.learning_rate=0.0"),
+        (["buffer=uniform", "k=8"], "k=8"),
+        (["buffer=uniform", "strategy=final"], "strategy='final'"),
+        (["env=fetch_push", "env.sparse=false"], "env.sparse=False"),
+        (["env=fetch_push_dense", "env.sparse=true"], "env.sparse=True"),
+        (["buffer.name=per"], "buffer.name='per'"),
+        # sizes that could only end in an out-of-memory error are refused with what they would need
+        (["buffer.size=1000000000000000"], "buffer.size=1000000000000000"),
+        (["budget.batch_size=1000000000000"], "budget.batch_size=1000000000000"),
+        (["algo=dqn", "env=bit_flip", "env.n_bits=1000000"], "GiB of memory"),
     ],
 )
 def test_validation_names_key_value_and_allowed(overrides, key_and_value):
@@ -122,3 +166,57 @@ def test_cli_refuses_bad_input_before_training(tmp_path, args, needle):
 def test_keys_added_with_plus_are_refused(override):
     with pytest.raises(ConfigError, match="is not a herlab config key"):
         typed_cfg([override])
+
+
+def test_dqn_selects_no_noise_itself():
+    cfg = typed_cfg(["algo=dqn", "env=bit_flip"])
+    assert cfg.noise.name == "none" and cfg.noise.random_eps == 0.3
+
+
+def test_uniform_takes_the_default_k_and_strategy():
+    cfg = typed_cfg(["buffer=uniform"])
+    assert (cfg.buffer.name, cfg.k, cfg.strategy.name) == ("uniform", 4, "future")
+
+
+def test_memory_refusal_says_what_it_would_need():
+    with pytest.raises(ConfigError, match=r"would need [0-9,.]+ GiB of memory .* this machine has"):
+        typed_cfg(["algo=dqn", "env=bit_flip", "env.n_bits=1000000"])
+
+
+def test_each_option_is_its_own_schema():
+    from herlab import config
+
+    assert type(typed_cfg(["buffer=hgr"]).buffer) is config.HGRConfig
+    assert type(typed_cfg(["buffer=her"]).buffer) is config.HERConfig
+    assert type(typed_cfg(["noise=ou"]).noise) is config.OUNoiseConfig
+    assert type(typed_cfg(["algo=td3"]).algo) is config.TD3Config
+    assert type(typed_cfg(["env=bit_flip"]).env) is config.BitFlipConfig
+    assert type(typed_cfg(["env=fetch_slide"]).env) is config.FetchConfig
+
+
+def _imports(module_path):
+    import ast
+
+    tree = ast.parse(module_path.read_text())
+    names = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module)
+            names.update(f"{node.module}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+    return {n for n in names if n.startswith("herlab.") and (REPO / (n.replace(".", "/") + ".py")).exists()}
+
+
+def test_schema_module_imports_no_implementation_and_herlab_has_no_import_circle():
+    modules = {p.stem: p for p in (REPO / "herlab").glob("*.py") if p.stem not in ("__init__",)}
+    graph = {name: {i.split(".")[1] for i in _imports(path)} - {name} for name, path in modules.items()}
+    assert graph["config"] == set(), graph["config"]
+
+    def visit(node, stack):
+        assert node not in stack, f"import circle: {' -> '.join(stack + [node])}"
+        for child in graph.get(node, ()):
+            visit(child, stack + [node])
+
+    for name in graph:
+        visit(name, [])

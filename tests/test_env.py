@@ -17,11 +17,12 @@ def test_fetch_tasks(option):
     task = make_task(cfg.env, discrete=False)
     assert task.max_steps == 50 and task.goal_dim == 3 and task.action_dim == 4
     assert task.obs_dim == (10 if "reach" in option else 25)
-    assert task.sparse == (not option.endswith("dense")) and not task.terminates_on_success
+    sparse = not option.endswith("dense")
+    assert task.reward_range == ((-1.0, 0.0) if sparse else (-1.0, 0.0)) and not task.terminates_on_success
     goals = np.zeros((3, 3), np.float32)
     reward = task.compute_reward(goals + np.array([[0.0, 0, 0], [0.04, 0, 0], [0.2, 0, 0]], np.float32), goals)
     assert reward.shape == (3,)
-    if task.sparse:
+    if sparse:
         np.testing.assert_array_equal(reward, [0.0, 0.0, -1.0])  # threshold 0.05
     else:
         np.testing.assert_allclose(reward, [0.0, -0.04, -0.2], atol=1e-6)
@@ -40,10 +41,10 @@ def test_fetch_env_runs_an_episode_to_truncation():
 
 @pytest.mark.parametrize("discrete", [True, False])
 def test_bit_flipping(discrete):
-    overrides = ["env=bit_flip", "env.n_bits=6"] + (["algo=dqn", "noise=none"] if discrete else [])
+    overrides = ["env=bit_flip", "env.n_bits=6"] + (["algo=dqn"] if discrete else [])
     task = make_task(typed_cfg(overrides).env, discrete=discrete)
     assert (task.obs_dim, task.goal_dim, task.max_steps, task.discrete) == (6, 6, 6, discrete)
-    assert task.terminates_on_success and task.sparse
+    assert task.terminates_on_success and task.reward_range == (-1.0, 0.0)
     env = task.make()
     goals = set()
     for seed in range(20):

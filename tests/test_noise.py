@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herlab.config import NoiseConfig
+from herlab.config import SCHEMAS
 from herlab.noise import NOISES, Exploration
 
 
 def explore(name: str, random_eps: float, n: int = 5000, action=None, discrete=False, dim=4, **kwargs):
     np.random.seed(0)  # SB3's noise processes use numpy's global RNG
-    exploration = Exploration(NoiseConfig(name=name, random_eps=random_eps, **kwargs), dim, discrete,
+    exploration = Exploration(SCHEMAS["noise"][name](random_eps=random_eps, **kwargs), dim, discrete,
                               np.random.default_rng(0))
     exploration.reset()
     action = np.zeros(dim, np.float32) if action is None else action
@@ -52,21 +52,59 @@ def test_epsilon_greedy_for_discrete_actions():
 
 @pytest.mark.parametrize("name", ["gaussian", "ou"])
 def test_reset_restarts_the_process(name):
-    exploration = Exploration(NoiseConfig(name=name, random_eps=0.0), 2, False, np.random.default_rng(0))
+    exploration = Exploration(SCHEMAS["noise"][name](random_eps=0.0), 2, False, np.random.default_rng(0))
     np.random.seed(1)
-    first = [exploration(np.zeros((1, 2), np.float32)) for _ in range(3)]
     exploration.reset()
+    first = [exploration(np.zeros((1, 2), np.float32)) for _ in range(3)]
     np.random.seed(1)
+    exploration.reset()
     again = [exploration(np.zeros((1, 2), np.float32)) for _ in range(3)]
     np.testing.assert_array_equal(first, again)
 
 
 def test_each_env_gets_its_own_noise_and_random_draws():
     np.random.seed(0)
-    exploration = Exploration(NoiseConfig(name="ou", random_eps=0.3), 3, False, np.random.default_rng(0), n_envs=4)
+    exploration = Exploration(SCHEMAS["noise"]["ou"](random_eps=0.3), 3, False, np.random.default_rng(0), n_envs=4)
     exploration.reset()
     actions = np.array([exploration(np.zeros((4, 3), np.float32)) for _ in range(2000)])  # (steps, envs, dim)
     assert actions.shape == (2000, 4, 3)
     assert abs(np.corrcoef(actions[:, 0, 0], actions[:, 1, 0])[0, 1]) < 0.1  # independent processes per env
     random = (np.abs(actions) > 0).all(axis=2) & (np.abs(actions - np.roll(actions, 1, axis=0)) > 0.3).all(axis=2)
     assert random.mean() > 0.1
+
+
+def per_step_std(cfg, steps=50, components=20000):
+    """The std of the noise at each step of an episode, over many independent components (one reset)."""
+    np.random.seed(0)
+    process = NOISES[cfg.name](cfg, components)
+    process.reset()
+    return np.array([process().std() for _ in range(steps)])
+
+
+@pytest.mark.parametrize("sigma", [0.2, 0.05])
+def test_ou_and_gaussian_have_the_same_std_at_every_step_of_an_episode(sigma):
+    """noise_algo compares temporal correlation, not noise size: by default OU's std is sigma at step 1 and at
+    step 50, as the Gaussian's is."""
+    gaussian = per_step_std(SCHEMAS["noise"]["gaussian"](sigma=sigma))
+    ou = per_step_std(SCHEMAS["noise"]["ou"](sigma=sigma, theta=0.15, dt=0.01))
+    np.testing.assert_allclose(gaussian, sigma, rtol=0.03)
+    np.testing.assert_allclose(ou, sigma, rtol=0.03)
+    np.testing.assert_allclose(ou.mean(), gaussian.mean(), rtol=0.02)
+
+
+def test_ou_with_sb3s_raw_parameters_starts_at_zero_and_grows():
+    """noise.parameterization=sb3 is SB3's process as it is: std s sqrt(dt (1 - a^(2n)) / (1 - a^2)), a = 1 - theta dt:
+    0.02 at step 1 and 0.14 at step 50 for s = 0.2, theta = 0.15, dt = 0.01."""
+    std = per_step_std(SCHEMAS["noise"]["ou"](sigma=0.2, theta=0.15, dt=0.01, parameterization="sb3"))
+    a, n = 1 - 0.15 * 0.01, np.arange(1, 51)
+    expected = 0.2 * np.sqrt(0.01 * (1 - a ** (2 * n)) / (1 - a**2))
+    np.testing.assert_allclose(std, expected, rtol=0.03)
+    assert abs(std[0] - 0.02) < 0.001 and abs(std[-1] - 0.136) < 0.005
+
+
+def test_stationary_ou_keeps_its_correlation_between_steps():
+    np.random.seed(0)
+    process = NOISES["ou"](SCHEMAS["noise"]["ou"](sigma=0.2, theta=0.15, dt=0.01), 20000)
+    process.reset()
+    first, second = process(), process()
+    assert np.corrcoef(first, second)[0, 1] > 0.99  # a = 1 - theta dt = 0.9985 per step

@@ -7,7 +7,7 @@ import pytest
 from scipy import stats
 
 from herlab.buffer import build_buffer
-from herlab.config import BufferConfig
+from herlab.config import SCHEMAS
 from herlab.per import AnnealedExponent
 
 from helpers import line_episode, line_task
@@ -16,7 +16,7 @@ L = 4
 
 
 def per_buffer(episodes=3, size=1000, total_batches=100, k=4, alpha=0.6, beta0=0.4):
-    cfg = BufferConfig(name="per", size=size, alpha=alpha, beta0=beta0, eps=1e-6)
+    cfg = SCHEMAS["buffer"]["per"](size=size, alpha=alpha, beta0=beta0, eps=1e-6)
     buffer = build_buffer(cfg, line_task(L), "future", k, np.random.default_rng(0), total_batches)
     for n in range(episodes):
         buffer.add_episode(line_episode(L, offset=10.0 * n))

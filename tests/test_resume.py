@@ -1,5 +1,5 @@
 """Resume and failure isolation: SIGKILL a run mid-way and rerun it; skip completed runs; NaN losses fail the run
-without stopping the sweep."""
+without stopping the sweep; extend a finished run to more epochs; restart=true trains from scratch."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import pytest
 import torch
 
 from herlab.run_folder import RunFolderMismatch
-from herlab.trainer import CHECKPOINT, NonFiniteLossError, train
+from herlab.trainer import CHECKPOINT, NonFiniteLossError, Trainer, restore_checkpoint, train
 
 from conftest import REPO, run_cli, typed_cfg
 
@@ -105,3 +105,81 @@ def test_a_failed_run_does_not_stop_the_sweep(tmp_path):
     assert statuses["algo.learning_rate=0.001"] == "completed"
     assert "1 completed, 1 failed" in result.stdout
     assert "NonFiniteLossError" in result.stderr
+
+
+def test_a_finished_run_is_extended_to_more_epochs(tmp_path):
+    folder = tmp_path / "run"
+    args = ["budget=tiny", f"hydra.run.dir={folder}"]
+    first = run_cli(args, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr[-2000:]
+    before = (folder / "metrics.csv").read_text().splitlines()
+    extended = run_cli(args + ["budget.epochs=3"], cwd=tmp_path)
+    assert extended.returncode == 0, extended.stderr[-2000:]
+    after = (folder / "metrics.csv").read_text().splitlines()
+    assert len(after) == 4 and after[:3] == before  # the header and the first 2 rows unchanged
+    info = json.loads((folder / "run.json").read_text())
+    assert info["status"] == "completed" and info["epochs"] == 3 and info["epochs_completed"] == 3
+    assert [(e["from_epochs"], e["to_epochs"], e["epochs_completed"]) for e in info["extended"]] == [(2, 3, 2)]
+    assert "epochs: 3" in (folder / "config.yaml").read_text()
+    # with uniform goals and HER nothing depends on the planned epochs: the rows of a run of 3 epochs from the start
+    train(typed_cfg(["budget=tiny", "budget.epochs=3", "progress=false"]), tmp_path / "clean")
+    pd.testing.assert_frame_equal(pd.read_csv(folder / "metrics.csv").drop(columns="wall_s"),
+                                  pd.read_csv(tmp_path / "clean" / "metrics.csv").drop(columns="wall_s"))
+    again = run_cli(args + ["budget.epochs=3"], cwd=tmp_path)
+    assert again.returncode == 0 and "skipped" in again.stdout
+    lowered = run_cli(args + ["budget.epochs=2"], cwd=tmp_path)
+    assert lowered.returncode == 1 and "Traceback" not in lowered.stderr
+    assert "trained for 3 epochs, more than budget.epochs=2" in lowered.stderr, lowered.stderr
+    assert (folder / "metrics.csv").read_text().splitlines() == after
+    assert json.loads((folder / "run.json").read_text())["status"] == "completed"
+    assert "epochs: 3" in (folder / "config.yaml").read_text()
+
+
+def test_extending_without_a_checkpoint_is_refused(tmp_path):
+    train(typed_cfg(["budget=tiny", "progress=false", "checkpoint=false"]), tmp_path / "none")
+    with pytest.raises(RunFolderMismatch, match="no checkpoint.pt .it ran with checkpoint=false"):
+        train(typed_cfg(["budget=tiny", "progress=false", "budget.epochs=3"]), tmp_path / "none")
+    train(typed_cfg(["budget=tiny", "progress=false"]), tmp_path / "some")
+    with pytest.raises(RunFolderMismatch, match="which checkpoint=false does not read"):
+        train(typed_cfg(["budget=tiny", "progress=false", "budget.epochs=3", "checkpoint=false"]), tmp_path / "some")
+    for name in ("none", "some"):
+        info = json.loads((tmp_path / name / "run.json").read_text())
+        assert info["status"] == "completed" and info["epochs_completed"] == 2 and info["extended"] == []
+
+
+@pytest.mark.parametrize("buffer", ["per", "hgr"])
+def test_an_extended_prioritized_run_keeps_its_beta_schedule(tmp_path, buffer):
+    overrides = ["budget=tiny", "progress=false", f"buffer={buffer}"]
+    train(typed_cfg(overrides), tmp_path)  # 2 epochs x 2 cycles x 4 batches
+    original = 2 * 2 * 4
+    train(typed_cfg(overrides + ["budget.epochs=4"]), tmp_path)
+    metrics = pd.read_csv(tmp_path / "metrics.csv")
+    assert list(metrics.epoch) == list(range(4)) and metrics.critic_loss.notna().all()
+    state = torch.load(tmp_path / CHECKPOINT, weights_only=False)
+    assert state["total_batches"] == original and state["epoch"] == 4
+    # the run's beta reached 1 after its original 16 batches and stays there, instead of re-annealing over 32
+    trainer = Trainer(typed_cfg(overrides + ["budget.epochs=4"]))
+    try:
+        assert trainer.buffer.beta.total_steps == 4 * 2 * 4  # what the new budget alone would give
+        restore_checkpoint(trainer, state, tmp_path / CHECKPOINT)
+        exponents = [trainer.buffer.beta] + ([trainer.buffer.beta_pair] if buffer == "hgr" else [])
+        for exponent in exponents:
+            assert exponent.total_steps == original
+            assert exponent(trainer.buffer.batches_sampled) == 1.0 and exponent(original + 1) == 1.0
+    finally:
+        trainer.close()
+
+
+def test_restart_discards_the_folder_and_trains_from_scratch(tmp_path):
+    folder = tmp_path / "run"
+    train(typed_cfg(["budget=tiny", "progress=false"]), folder)
+    result = train(typed_cfg(["budget=tiny", "progress=false", "k=2", "restart=true"]), folder)
+    assert not result.skipped
+    train(typed_cfg(["budget=tiny", "progress=false", "k=2"]), tmp_path / "clean")
+    pd.testing.assert_frame_equal(pd.read_csv(folder / "metrics.csv").drop(columns="wall_s"),
+                                  pd.read_csv(tmp_path / "clean" / "metrics.csv").drop(columns="wall_s"))
+    info = json.loads((folder / "run.json").read_text())
+    assert info["status"] == "completed" and info["resumed"] == [] and info["extended"] == []
+    assert "k: 2" in (folder / "config.yaml").read_text()
+    # restart=true never changes results: without it, the rerun of the same config is skipped
+    assert train(typed_cfg(["budget=tiny", "progress=false", "k=2"]), folder).skipped

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from herlab.buffer import ReplayBuffer
+from herlab.replay import ReplayBuffer
 from herlab.strategy import STRATEGIES
 
 from helpers import line_episode, line_task

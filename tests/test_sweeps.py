@@ -1,4 +1,5 @@
-"""Presets in sweeps/: each names its question and seed, composes, and runs with budget=tiny and one seed."""
+"""Presets in sweeps/: each names its question and seed, composes, and runs with budget=tiny and one seed. A sweep
+with an invalid job is refused before any run starts; a sweep rerun on another config's run folders fails."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ from hydra.core.global_hydra import GlobalHydra
 from conftest import CONF, REPO, run_cli
 
 PRESETS = sorted(p.stem for p in (REPO / "sweeps").glob("*.yaml"))
-EXPECTED = {"her_vs_ddpg", "strategies", "k", "per_vs_her", "hgr", "bitflip", "shaped", "noise_algo", "ci_tiny"}
+EXPECTED = {"her_vs_ddpg", "strategies", "k", "per_vs_her", "hgr", "bitflip", "shaped", "noise_algo", "ci_tiny",
+            "ci_tiny_uniform"}
 
 
 def sweep_params(name: str, overrides=()) -> dict:
@@ -61,3 +63,69 @@ def test_preset_runs_with_a_tiny_budget(tmp_path, name):
     infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
     assert len(infos) == expected
     assert all(info["status"] == "completed" for info in infos)
+
+
+def test_command_line_overrides_beat_the_hgr_per_task_settings():
+    """conf/preset_task/hgr.yaml refines budget=hgr and buffer=hgr per task; the command line still wins."""
+    _, cfg = sweep_params("hgr", ["env=fetch_push", "buffer=hgr"])
+    assert (cfg.budget.epochs, cfg.budget.batches_per_cycle, cfg.buffer.alpha) == (300, 40, 0.8)
+    _, cfg = sweep_params("hgr", ["env=fetch_push", "buffer=hgr", "budget=tiny", "buffer.alpha=0.7"])
+    assert (cfg.budget.epochs, cfg.budget.batches_per_cycle) == (2, 4)
+    assert (cfg.buffer.alpha, cfg.buffer.alpha_pair, cfg.buffer.weight_norm) == (0.7, 0.0, "global")
+
+
+@pytest.mark.parametrize("sweep, bad", [("k=-1,4", ["k=-1"]), ("seed=0,1,2,-1", ["seed=-1"])])
+def test_a_sweep_with_an_invalid_job_is_refused_before_any_run(tmp_path, sweep, bad):
+    result = run_cli(["-m", "budget=tiny", sweep, f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=tmp_path)
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert "sweep refused, no run started" in result.stderr
+    jobs = [line for line in result.stderr.splitlines() if line.startswith("herlab:   job ")]
+    assert len(jobs) == len(bad)
+    for line, value in zip(jobs, bad):
+        assert f"({value}): {value} is not allowed" in line
+    assert not list(tmp_path.rglob("metrics.csv")) and not list(tmp_path.rglob("run.json"))
+    assert not (tmp_path / "sweep").exists()
+
+
+def test_a_presets_jobs_are_checked_with_the_command_lines(tmp_path):
+    # the k preset sweeps k over 5 values; seed=0,-1 on the command line replaces its seeds
+    result = run_cli(["+sweep=k", "budget=tiny", "seed=0,-1", f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=tmp_path)
+    assert result.returncode == 2
+    assert "5 of 10 jobs have an invalid config" in result.stderr
+    jobs = [line for line in result.stderr.splitlines() if line.startswith("herlab:   job ")]
+    assert [line.split("(")[1].split(")")[0] for line in jobs] == [f"k={k} seed=-1" for k in (1, 2, 4, 8, 16)]
+    assert not (tmp_path / "sweep").exists()
+
+
+def test_sweep_jobs_follow_the_basic_sweeper_and_skip_others():
+    from omegaconf import open_dict
+
+    from herlab.callbacks import sweep_jobs
+
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["+sweep=k", "seed=7"], return_hydra_config=True)
+        jobs = sweep_jobs(cfg)
+        # the preset's k values times the command line's seed, which replaces the preset's 3 seeds
+        assert [[o for o in job if o.split("=")[0] in ("k", "seed")] for job in jobs] == [
+            [f"k={k}", "seed=7"] for k in (1, 2, 4, 8, 16)]
+        assert all("+sweep=k" in job for job in jobs)
+        with open_dict(cfg):
+            cfg.hydra.sweeper._target_ = "some.other.Sweeper"
+        assert sweep_jobs(cfg) is None
+
+
+def test_a_sweep_rerun_with_another_config_is_refused_and_the_sweep_fails(tmp_path):
+    sweep = tmp_path / "sweep"
+    # one folder per seed, whatever else the command sets: the second sweep lands on the first one's folders
+    common = ["-m", "budget=tiny", "seed=0,1", f"hydra.sweep.dir={sweep}", "hydra.sweep.subdir=seed${seed}"]
+    first = run_cli(common, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr[-2000:]
+    second = run_cli(common + ["k=2"], cwd=tmp_path)
+    assert second.returncode == 1
+    refused = [line for line in second.stderr.splitlines() if line.strip().startswith("refused: ")]
+    assert len(refused) == 2 and all("RunFolderMismatch" in line and "k: 4 -> 2" in line for line in refused)
+    infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
+    assert len(infos) == 2 and all(info["status"] == "completed" for info in infos)
+    third = run_cli(common, cwd=tmp_path)  # the first sweep's config again: both runs skipped, a clean exit
+    assert third.returncode == 0, third.stderr[-2000:]

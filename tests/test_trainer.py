@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pandas as pd
 import pytest
 
 from herlab.config import Seeding
 from herlab.run_folder import METRICS_COLUMNS
-from herlab.trainer import derive_seeds, train
+from herlab.env import make_task
+from herlab.trainer import derive_seeds, env_seeds, make_vector_env, train
 
 from conftest import typed_cfg
 
@@ -85,3 +87,24 @@ def test_every_algo_trains_with_every_buffer(tmp_path, algo, buffer):
     metrics, info = run(tmp_path, f"{algo}-{buffer}", ALGO_OVERRIDES[algo] + [f"buffer={buffer}"])
     assert info["status"] == "completed" and len(metrics) == 2
     assert metrics.critic_loss.notna().all() and (metrics.updates > 0).all()
+
+
+def test_no_two_runs_share_an_env_stream():
+    """Every training and eval env of seeds 0..19 with 8 envs gets a seed of its own, and those seeds give distinct
+    goal sequences: with seed + i, env 1 of seed 0 was env 0 of seed 1."""
+    for seeding in Seeding:
+        all_seeds = []
+        for seed in range(20):
+            train_seeds, eval_seeds = env_seeds(derive_seeds(seed, seeding).env, 8)
+            all_seeds += train_seeds + eval_seeds
+        assert len(set(all_seeds)) == len(all_seeds) == 20 * 16
+        assert all(0 <= s < 2**32 for s in all_seeds)
+    # the streams themselves: the first goals of seed 0's env 1 and seed 1's env 0 differ
+    task = make_task(typed_cfg(["env=bit_flip", "env.n_bits=16"]).env, discrete=True)
+    first_goals = []
+    for seed, index in ((0, 1), (1, 0)):
+        venv = make_vector_env(task, 2, "sync", env_seeds(derive_seeds(seed, Seeding.shared).env, 2)[0])
+        obs, _ = venv.reset()
+        first_goals.append(obs["desired_goal"][index].copy())
+        venv.close()
+    assert not np.array_equal(*first_goals)

@@ -53,12 +53,12 @@ def test_recorded_episodes_are_what_each_env_did(vector_env):
     """Replaying an episode's actions in a fresh env from the same seed gives back its states and goals: nothing is
     lost or overwritten between the vector env's arrays and the episode (they are reused from step to step)."""
     trainer = trainer_for(["env=fetch_reach"])
-    venv = make_vector_env(trainer.task, 2, vector_env, seed=7)
+    venv = make_vector_env(trainer.task, 2, vector_env, seeds=[7, 11])
     episodes = collect_episodes(venv, trainer.agent, trainer.task, 2, explore=True)
     venv.close()
     for i, episode in enumerate(episodes):
         env = trainer.task.make()
-        env.reset(seed=7 + i)  # the vector env's reset at construction
+        env.reset(seed=[7, 11][i])  # the vector env's reset at construction
         obs, _ = env.reset()
         states, achieved = [obs["observation"]], [obs["achieved_goal"]]
         for action in episode.action:

@@ -1,4 +1,5 @@
-# The HGR authors' schedule (seed 001): the paper schedule with 50 gradient steps per cycle.
+# The HGR authors' schedule (seed 001) before per-task settings: the paper schedule with 50 gradient steps per cycle.
+# Under +sweep=hgr, conf/preset_task/hgr/budget/ sets each Fetch task's epochs, cycles and batches from their code.
 epochs: 50
 cycles: 50
 episodes_per_cycle: 2

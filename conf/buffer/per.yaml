@@ -1,5 +1,9 @@
 # Prioritized experience replay (Schaul et al. 2015) over stored transitions, with HER relabeling at sample time
 # (the HER+PER report, seed 002): P(i) = p_i^alpha / sum p^alpha, p = |delta| + eps, IS weights (N P(i))^-beta.
+defaults:
+  - per_schema
+  - _self_
+
 name: per
 size: 1000000
 alpha: 0.6

@@ -1,4 +1,8 @@
 # gymnasium-robotics FetchPickAndPlace, sparse reward: -1 until the goal is within 0.05, then 0.
+defaults:
+  - fetch_schema
+  - _self_
+
 name: fetch_pick_and_place
 id: FetchPickAndPlace-v4
 sparse: true

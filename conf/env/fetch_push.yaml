@@ -1,4 +1,8 @@
 # gymnasium-robotics FetchPush, sparse reward: -1 until the goal is within 0.05, then 0.
+defaults:
+  - fetch_schema
+  - _self_
+
 name: fetch_push
 id: FetchPush-v4
 sparse: true

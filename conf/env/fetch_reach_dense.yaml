@@ -1,4 +1,8 @@
 # gymnasium-robotics FetchReach with the dense reward: minus the distance to the goal.
+defaults:
+  - fetch_schema
+  - _self_
+
 name: fetch_reach_dense
 id: FetchReachDense-v4
 sparse: false

@@ -1,0 +1,9 @@
+# buffer=hgr on FetchPush under the hgr preset
+# (tunglm2203/hgr, baselines/baselines/her/experiment/config.py, DEFAULT_ENV_PARAMS['FetchPush-v1']).
+alpha: 0.8  # line 79: 'prioritized_replay_alpha': 0.8
+beta0: 0.5  # line 80: 'prioritized_replay_beta0': 0.5
+alpha_pair: 0.0  # line 82: 'prioritized_replay_alpha_prime': 0.0, pairs drawn uniformly within an episode
+# line 83 sets 'prioritized_replay_beta0_prime': 0.0, but ddpg.py (sample_batch) anneals beta' on beta's own
+# schedule, so beta' starts at 0.5; with alpha' = 0 every pair term is 1 and beta' has no effect.
+beta0_pair: 0.5
+weight_norm: global  # line 88: 'global_norm': True

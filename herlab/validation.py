@@ -1,0 +1,79 @@
+"""Everything herlab checks about a config before any work starts.
+
+Each group's module checks its own options (:func:`herlab.algo.check_algo_config`,
+:func:`herlab.buffer.check_buffer_config`, ...); this module calls them, checks the top-level values, the budget and
+what spans groups, and refuses a run whose replay buffer, networks and batches would not fit in this machine's memory.
+Every refusal is a :class:`~herlab.config.ConfigError` naming the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import os
+
+from herlab import algo, buffer, env, noise, strategy
+from herlab.config import Config, ConfigError, require
+
+SEED_LIMIT = 2**32  # numpy's and gymnasium's seeds are 32-bit
+
+
+def machine_memory_bytes() -> int:
+    """Physical memory of this machine."""
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def _gib(n_bytes: float) -> str:
+    return f"{n_bytes / 2**30:,.1f} GiB"
+
+
+def validate(cfg: Config) -> None:
+    """Refuse what a type cannot express. Raises :class:`ConfigError` naming key, value and what is allowed."""
+    require(0 <= cfg.seed < SEED_LIMIT, "seed", cfg.seed, f"an integer in [0, 2^32) = [0, {SEED_LIMIT})")
+    require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
+    require(cfg.torch_threads is None or cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads,
+            "an integer >= 1 or null")
+    require(cfg.n_envs >= 1, "n_envs", cfg.n_envs, "an integer >= 1")
+    require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
+    budget = cfg.budget
+    for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes"):
+        require(getattr(budget, key) >= 1, f"budget.{key}", getattr(budget, key), "an integer >= 1")
+    require(budget.batches_per_cycle >= 0, "budget.batches_per_cycle", budget.batches_per_cycle, "an integer >= 0")
+    require(
+        budget.episodes_per_cycle % cfg.n_envs == 0,
+        "n_envs",
+        cfg.n_envs,
+        f"a divisor of budget.episodes_per_cycle={budget.episodes_per_cycle} (a cycle collects whole rounds)",
+    )
+
+    spec = algo.check_algo_config(cfg.algo)
+    strategy.check_strategy_config(cfg.strategy)
+    noise.check_noise_config(cfg.noise, discrete=spec.discrete)
+    buffer.check_buffer_config(cfg.buffer, k=cfg.k, strategy=cfg.strategy.name)
+    task = env.make_task(cfg.env, discrete=spec.discrete)  # checks the env config first
+    require(
+        cfg.buffer.size >= task.max_steps,
+        "buffer.size",
+        cfg.buffer.size,
+        f"at least one episode ({task.max_steps} transitions) for env={cfg.env.name}",
+    )
+    check_memory(cfg, task)
+
+
+def check_memory(cfg: Config, task: env.GoalTask) -> None:
+    """Refuse a run that could only end in an out-of-memory error, saying what it would need."""
+    needs = {
+        "buffer.size": buffer.memory_bytes(cfg.buffer, task, cfg.strategy.name),
+        "algo.net_arch": algo.network_bytes(cfg.algo, task),
+        "budget.batch_size": algo.batch_bytes(cfg.algo, task, cfg.budget.batch_size),
+    }
+    available = machine_memory_bytes()
+    total = sum(needs.values())
+    if total > available:
+        key = max(needs, key=needs.get)
+        parts = ", ".join(f"{k}: {_gib(v)}" for k, v in needs.items())
+        value = getattr(cfg.buffer, "size") if key == "buffer.size" else (
+            cfg.algo.net_arch if key == "algo.net_arch" else cfg.budget.batch_size)
+        raise ConfigError(
+            f"{key}={value!r} is not allowed: this run would need {_gib(total)} of memory ({parts}; "
+            f"env={cfg.env.name} has observations of {task.obs_dim} and goals of {task.goal_dim}), this machine has "
+            f"{_gib(available)}; make it smaller"
+        )
