@@ -1,4 +1,10 @@
-"""Build a report folder from run folders: runs.csv, learning curves, results and improvement tables, summary.md."""
+"""Build a report folder from run folders: runs.csv, learning curves, results and improvement tables, summary.md.
+
+Exit codes of ``python -m analysis``: 0 when every run found is in the report; 1 when the report was written but
+runs were left out (failed, still running, incomplete or damaged: each is named with why in summary.md and on
+stdout; a duplicate dropped because its run is counted through another folder is not left out); 2 for bad
+arguments, a path that does not exist, no run folder found, or a report folder that cannot be written.
+"""
 
 from __future__ import annotations
 
@@ -9,24 +15,79 @@ from typing import List, Optional, Sequence
 
 from analysis.figures import BAND_LABELS, X_LABELS, plot_learning_curves
 from analysis.runs import RunSet, load_runs, long_table, variant_keys
-from analysis.tables import curves, display_results, improvement_table, results_table, to_latex, to_markdown
+from analysis.stats import FINAL_PERCENT
+from analysis.tables import (budget_warnings, curves, display_results, improvement_table, results_table, to_latex,
+                            to_markdown)
 
 
 def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m analysis", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("paths", nargs="+", type=Path, help="sweep folders or run folders")
     parser.add_argument("--out", type=Path, default=None, help="report folder (default: FIRST_PATH/report)")
     parser.add_argument("--x", choices=sorted(X_LABELS), default="env_steps", help="x axis of the curves")
     parser.add_argument("--band", choices=sorted(BAND_LABELS), default="iqr",
                         help="iqr: median with 25-75%% band (default); ci: mean with 95%% bootstrap CI")
-    parser.add_argument("--last", type=int, default=10, help="final success = mean of the last N evaluations")
+    parser.add_argument("--last", type=int, default=None,
+                        help=f"final success = mean of each run's last N evaluations (the HGR authors' measure; "
+                             f"all of them where a run has fewer); default: its last {FINAL_PERCENT}%% (at least one)")
+    add_figure_arguments(parser)
     args = parser.parse_args(argv)
-    if args.last < 1:
+    if args.last is not None and args.last < 1:
         parser.error(f"--last={args.last} is not allowed: an integer >= 1")
     return args
 
 
-def write_report(run_set: RunSet, out: Path, x: str, band: str, last: int, inputs: Sequence[Path]) -> List[Path]:
+def add_figure_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of the figures and aggregates: --smooth, --labels, --bootstrap-reps (validated as parsed)."""
+    from analysis.aggregate import DEFAULT_REPS
+    from analysis.figures import load_labels
+
+    def at_least(minimum: int):
+        def parse(text: str) -> int:
+            try:
+                value = int(text)
+            except ValueError:
+                raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+            if value < minimum:
+                raise argparse.ArgumentTypeError(f"{value} is not allowed: an integer >= {minimum}")
+            return value
+        return parse
+
+    def labels_file(text: str) -> Path:
+        path = Path(text)
+        try:
+            load_labels(path)
+        except (OSError, ValueError) as err:
+            raise argparse.ArgumentTypeError(str(err)) from None
+        except Exception as err:  # a YAML syntax error
+            raise argparse.ArgumentTypeError(f"{path}: not YAML: {str(err).splitlines()[0]}") from None
+        return path
+
+    parser.add_argument("--smooth", type=at_least(1), default=1, metavar="N",
+                        help="learning curves: each run's moving average over N evaluations (default 1: none)")
+    parser.add_argument("--labels", type=labels_file, default=None, metavar="LABELS.yaml",
+                        help="display names: a YAML mapping from raw env names, variant labels or key=value parts "
+                             "(fetch_push: Push, \"buffer=her\": HER) to the text figures and tables show")
+    parser.add_argument("--bootstrap-reps", type=at_least(100), default=DEFAULT_REPS, metavar="N",
+                        help=f"stratified bootstrap repetitions of the aggregate CIs (default {DEFAULT_REPS:,}, "
+                             "rliable's)")
+
+
+def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[int], inputs: Sequence[Path],
+                 smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0) -> List[Path]:
+    """Write the report folder; returns the files written. ``labels``: a --labels path or a mapping of display
+    names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS)."""
+    from collections.abc import Mapping
+
+    from analysis import figures
+    from analysis.aggregate import DEFAULT_REPS, write_aggregates
+    from analysis.readme import command_text, display_table, readme_text
+    from analysis.tables import variant_order
+
+    reps = DEFAULT_REPS if reps is None else reps
+    labels_path = None if labels is None or isinstance(labels, Mapping) else Path(labels)
+    names = dict(labels) if isinstance(labels, Mapping) else figures.load_labels(labels_path)
     out.mkdir(parents=True, exist_ok=True)
     written: List[Path] = []
     table = long_table(run_set)
@@ -34,9 +95,16 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: int, input
     written.append(out / "runs.csv")
 
     included = table[table.status == "completed"]
-    results = improvement = None
+    results = improvement = aggregate = None
+    order: List[str] = []
+    curve_caption = ""
     if not included.empty:
-        written += plot_learning_curves(curves(included, x), out / "learning_curves", x, band)
+        order = variant_order(included)
+        styles = figures.variant_styles(order)
+        env_curves = curves(included, x)
+        written += plot_learning_curves(env_curves, out / "learning_curves", x, band, smooth=smooth, labels=names,
+                                        order=order, styles=styles)
+        curve_caption = figures.learning_curve_caption(env_curves, band, smooth)
         results = results_table(included, last=last)
         results.to_csv(out / "results.csv", index=False)
         shown = display_results(results, last)
@@ -49,33 +117,81 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: int, input
             shown_pi = improvement.assign(p_x_better=improvement.p_x_better.map("{:.2f}".format))
             (out / "probability_of_improvement.md").write_text(to_markdown(shown_pi))
             written += [out / "probability_of_improvement.csv", out / "probability_of_improvement.md"]
+        aggregate = write_aggregates(included, out, last, order, styles, names, reps=reps, seed=seed)
+        written += aggregate.written
     summary = out / "summary.md"
     summary.write_text(summary_text(run_set, inputs, x, band, last, results, written + [summary]))
     written.append(summary)
+
+    readme = out / "README.md"
+    envs = sorted({str(e) for e in included.env}, key=figures.natural_sort_key) if not included.empty else []
+    seeds = {v: figures.seeds_text([len(set(g.folder)) for _, g in included[included.variant == v].groupby("env")])
+             .removeprefix("n = ") for v in order}
+    readme.write_text(readme_text(
+        out, command_text(inputs, x, band, last, smooth, labels_path, reps, DEFAULT_REPS), run_set,
+        variant_keys(run_set.included or run_set.runs), {e: figures.env_display(e, names) for e in envs},
+        figures.display_names(order, names), seeds, final_description(last), curve_caption, aggregate,
+        display_table(display_results(results, last), names) if results is not None else None,
+        written + [readme]))
+    written.append(readme)
     return written
 
 
+def final_description(last: Optional[int]) -> str:
+    """What "final success" means in this report, in one sentence."""
+    if last is None:
+        return (f"the mean of the last {FINAL_PERCENT}% of each run's evaluations (rounded down, at least one), so "
+                "at the end of training")
+    return f"the mean of the last {last} evaluations of each run (all of them where a run has fewer)"
+
+
 def summary_text(run_set, inputs, x, band, last, results, written) -> str:
+    """summary.md: the command, what was counted and how, warnings, every run left out or dropped with why, the
+    results table and the files written."""
     keys = variant_keys(run_set.included or run_set.runs)
-    lines = ["# herlab report", "", "Command: `python -m analysis " + " ".join(map(str, inputs)) + f" --x {x} --band {band} --last {last}`", ""]
+    command = "python -m analysis " + " ".join(map(str, inputs)) + f" --x {x} --band {band}"
+    command += f" --last {last}" if last is not None else ""
+    lines = ["# herlab report", "", f"Command: `{command}`", ""]
     lines.append(f"Runs found: {len(run_set.runs)}; included (completed): {len(run_set.included)}; "
-                 f"not included: {len(run_set.excluded)}.")
+                 f"not included: {len(run_set.excluded)}; duplicates counted once: {len(run_set.duplicates)}.")
     lines.append(f"Variants are told apart by: {', '.join(keys) if keys else '(nothing varies but env and seed)'}.")
-    lines.append(f"Curves: {BAND_LABELS[band]}, against {X_LABELS[x]}. Final success: mean of the last {last} "
-                 "evaluations of each run.")
+    lines.append(f"Curves: {BAND_LABELS[band]}, against {X_LABELS[x]}. Final success: {final_description(last)}; "
+                 "\"final over\" and \"final at\" say per row how many evaluations and which budget that is. "
+                 "Steps to 50/75/95%: the first evaluation at which the mean curve over seeds reaches it.")
+    if run_set.excluded:
+        lines.append(f"Runs were left out ({len(run_set.excluded)}, listed below): `python -m analysis` exits "
+                     "with 1.")
+    warnings = budget_warnings(results)
+    if warnings:
+        lines += ["", "## Warnings", ""] + [f"- {w}" for w in warnings]
     lines += ["", "## Runs not included", ""]
     if run_set.excluded:
         lines += ["| status | folder | why |", "| --- | --- | --- |"]
-        lines += [f"| {r.status} | {r.folder} | {r.reason} |" for r in run_set.excluded]
+        lines += [f"| {r.status} | {r.folder} | {_cell(r.reason)} |" for r in run_set.excluded]
     else:
         lines.append("None: every run found completed.")
+    if run_set.duplicates:
+        lines += ["", "## Duplicates, counted once", "",
+                  "A run with the same config and seed as another (a copied run folder) is counted once: "
+                  "counted twice, one run would weigh as two seeds.", "",
+                  "| dropped | duplicate of (counted) | why |", "| --- | --- | --- |"]
+        lines += [f"| {r.folder} | {r.duplicate_of} | {_cell(r.reason)} |" for r in run_set.duplicates]
+    if run_set.aliases:
+        lines += ["", "## Folders reached more than once, read once", ""]
+        lines += [f"- {alias} is {real}" for alias, real in run_set.aliases]
     if results is not None:
         lines += ["", "## Results", "", to_markdown(display_results(results, last))]
     lines += ["", "## Files", ""] + [f"- {p.name}" for p in written]
     return "\n".join(lines) + "\n"
 
 
+def _cell(text: str) -> str:
+    """Text that stays inside one Markdown table cell."""
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python -m analysis``: write the report; the exit code says whether runs were left out (module docstring)."""
     args = parse_args(argv)
     missing = [p for p in args.paths if not p.exists()]
     if missing:
@@ -83,14 +199,27 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 2
     run_set = load_runs(args.paths)
     if not run_set.runs:
-        print(f"analysis: no run folders (with .hydra/config.yaml) under {', '.join(map(str, args.paths))}",
-              file=sys.stderr)
+        print(f"analysis: no run folders (with run.json, .hydra/config.yaml, or config.yaml beside metrics.csv) "
+              f"under {', '.join(map(str, args.paths))}", file=sys.stderr)
         return 2
     out = args.out or args.paths[0] / "report"
-    written = write_report(run_set, out, args.x, args.band, args.last, args.paths)
+    try:
+        written = write_report(run_set, out, args.x, args.band, args.last, args.paths, smooth=args.smooth,
+                               labels=args.labels, reps=args.bootstrap_reps)
+    except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
+        print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
+        return 2
     print(f"{len(run_set.included)} of {len(run_set.runs)} runs included; report in {out}")
     for run in run_set.excluded:
         print(f"  not included ({run.status}): {run.folder}: {run.reason}")
+    for run in run_set.duplicates:
+        print(f"  duplicate, counted once: {run.folder}: {run.reason}")
+    for alias, real in run_set.aliases:
+        print(f"  reached more than once, read once: {alias} is {real}")
     for path in written:
         print(f"  {path}")
+    if run_set.excluded:
+        print(f"analysis: {len(run_set.excluded)} run(s) left out of the report (why: above and in "
+              f"{out / 'summary.md'}); exit code 1")
+        return 1
     return 0

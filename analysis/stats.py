@@ -22,20 +22,18 @@ def iqm(scores: Sequence[float]) -> float:
 
 def stratified_bootstrap_ci(
     scores_per_task: Sequence[Sequence[float]],
-    statistic=iqm,
     confidence: float = 0.95,
     n_resamples: int = 2000,
     seed: int = 0,
 ) -> Tuple[float, float]:
-    """Percentile CI of ``statistic`` over all runs, resampling runs with replacement *within each task*."""
+    """Percentile CI of the IQM over all runs, resampling runs with replacement *within each task*; all resamples
+    at once (one (n_resamples, runs) matrix, the IQM of each row)."""
     tasks = [np.asarray(s, dtype=float) for s in scores_per_task if len(s)]
     if not tasks:
         return float("nan"), float("nan")
     rng = np.random.default_rng(seed)
-    estimates = np.empty(n_resamples)
-    for b in range(n_resamples):
-        resampled = [task[rng.integers(0, len(task), len(task))] for task in tasks]
-        estimates[b] = statistic(np.concatenate(resampled))
+    resampled = np.concatenate([task[rng.integers(0, len(task), (n_resamples, len(task)))] for task in tasks], axis=1)
+    estimates = scipy_stats.trim_mean(resampled, proportiontocut=0.25, axis=1)
     alpha = (1.0 - confidence) / 2.0
     low, high = np.quantile(estimates, [alpha, 1.0 - alpha])
     return float(low), float(high)
@@ -65,26 +63,60 @@ def probability_of_improvement(x_per_task: Sequence[Sequence[float]], y_per_task
     return float(np.mean(per_task)) if per_task else float("nan")
 
 
-def steps_to_threshold(steps: Sequence[float], success: Sequence[float], threshold: float) -> Optional[float]:
-    """The first x at which the (mean) success curve reaches ``threshold``; None when it never does."""
+# Success rates are means of evaluation episodes (and curves means over seeds): a curve that reaches a threshold
+# exactly may read 0.49999999999999994 for 0.5, so "reached" allows this much below it.
+THRESHOLD_TOLERANCE = 1e-9
+# By default a run's final success averages this percentage of its last evaluations (at least one).
+FINAL_PERCENT = 10
+
+
+def steps_to_threshold(steps: Sequence[float], success: Sequence[float], threshold: float,
+                       tolerance: float = THRESHOLD_TOLERANCE) -> Optional[float]:
+    """The first x at which the (mean) success curve reaches ``threshold`` (within ``tolerance``, so that a curve
+    at 0.5 computed as 0.49999999999999994 is not reported one evaluation late); None when it never does."""
     steps, success = np.asarray(steps, dtype=float), np.asarray(success, dtype=float)
-    reached = np.flatnonzero(success >= threshold)
+    reached = np.flatnonzero(success >= threshold - tolerance)
     return float(steps[reached[0]]) if reached.size else None
 
 
-def final_score(success_rate: Sequence[float], last: int) -> float:
-    """A run's final performance: the mean of its last ``last`` evaluations."""
+def final_window(n_evals: int, last: Optional[int] = None) -> int:
+    """How many of a run's last evaluations its final success averages: ``last`` (the HGR authors' "mean of the
+    last N points"), by default the last :data:`FINAL_PERCENT` (10) percent, rounded down and at least one (1 of
+    19, 2 of 20); never more than the run has."""
+    if n_evals <= 0:
+        return 0
+    wanted = max(1, n_evals * FINAL_PERCENT // 100) if last is None else last
+    return min(wanted, n_evals)
+
+
+def final_window_label(last: Optional[int] = None) -> str:
+    """The final-success window in words, for column headers: "last 10% of evals" or "last N evals"."""
+    return f"last {FINAL_PERCENT}% of evals" if last is None else f"last {last} evals"
+
+
+def final_score(success_rate: Sequence[float], last: Optional[int] = None) -> float:
+    """A run's final performance, at the end of training: the mean of its last :func:`final_window` evaluations."""
     values = np.asarray(success_rate, dtype=float)
-    return float(values[-last:].mean()) if values.size else float("nan")
+    used = final_window(values.size, last)
+    return float(values[-used:].mean()) if used else float("nan")
+
+
+def finite_scores(scores: Sequence[float]) -> np.ndarray:
+    """The scores that are numbers: a NaN score is no result, so it is left out rather than compared (NaN > x and
+    NaN == x are both false, which would count it as a loss)."""
+    values = np.asarray(scores, dtype=float)
+    return values[np.isfinite(values)]
 
 
 def summarize_scores(scores: Sequence[float], seed: int = 0) -> Dict[str, float]:
-    values = np.asarray(scores, dtype=float)
-    low, high = stratified_bootstrap_ci([values], seed=seed)
-    return {
-        "mean": float(values.mean()),
-        "std": float(values.std(ddof=1)) if len(values) > 1 else 0.0,
-        "iqm": iqm(values),
-        "iqm_low": low,
-        "iqm_high": high,
-    }
+    """n (the scores that are numbers; NaN ones are left out), mean, std, IQM and its 95% bootstrap CI. With one
+    score std and CI are NaN, not 0 and [x, x]: one run measures no spread."""
+    values = finite_scores(scores)
+    nan = float("nan")
+    summary = {"n": int(values.size), "mean": nan, "std": nan, "iqm": nan, "iqm_low": nan, "iqm_high": nan}
+    if values.size:
+        summary.update(mean=float(values.mean()), iqm=iqm(values))
+    if values.size > 1:
+        low, high = stratified_bootstrap_ci([values], seed=seed)
+        summary.update(std=float(values.std(ddof=1)), iqm_low=low, iqm_high=high)
+    return summary

@@ -1,33 +1,62 @@
-"""Curves per (env, variant), the results table (HER+PER report Table 1 style) and probability of improvement."""
+"""Curves per (env, variant), the results table (HER+PER report Table 1 style) and probability of improvement.
+
+Envs come in alphabetical order and variants in :func:`variant_order` (numbers by value: k=2 before k=16), in
+every table; figures take the same order from :func:`variant_order`.
+"""
 
 from __future__ import annotations
 
 import itertools
-from typing import Dict
+from typing import Dict, List, Optional
 
 import numpy as np
 import pandas as pd
 
+from analysis.runs import value_sort_key
 from analysis.stats import (
-    probability_of_improvement,
-    stratified_bootstrap_ci,
     final_score,
-    iqm,
+    final_window,
+    final_window_label,
+    finite_scores,
+    probability_of_improvement,
     steps_to_threshold,
+    stratified_bootstrap_ci,
     summarize_scores,
 )
 
 THRESHOLDS = (0.5, 0.75, 0.95)
 ALL_ENVS = "all envs"
+# What the steps-to columns are computed from, said in their headers.
+STEPS_STATISTIC = "mean curve"
+
+
+def variant_order(table: pd.DataFrame) -> List[str]:
+    """The variants of a long table (:func:`analysis.runs.long_table`, or rows of it) in the order tables and
+    figures show them: by its ``variant_rank`` column, which sorts the variant keys' values with numbers by value
+    (k=2, k=4, k=16); without that column, the labels sorted with their numbers by value."""
+    if table.empty or "variant" not in table.columns:
+        return []
+    if "variant_rank" in table.columns:
+        ranks = table.groupby("variant")["variant_rank"].min()
+        return sorted(ranks.index, key=lambda v: (ranks[v], v))
+    return sorted(set(table.variant), key=value_sort_key)
+
+
+def _groups(table: pd.DataFrame):
+    """((env, variant), rows) in report order: envs alphabetically, variants by :func:`variant_order`."""
+    rank = {v: i for i, v in enumerate(variant_order(table))}
+    groups = table.groupby(["env", "variant"], sort=False)
+    return sorted(groups, key=lambda item: (str(item[0][0]), rank[item[0][1]]))
 
 
 def curves(table: pd.DataFrame, x: str = "env_steps") -> Dict[tuple, dict]:
-    """For each (env, variant): x per epoch (mean over runs), and the runs x epochs matrix of success rates.
+    """For each (env, variant), in report order: x per epoch (mean over runs), and the runs x epochs matrix of
+    success rates.
 
     Only the epochs every run of the variant reached are kept, so each point averages the same runs.
     """
     out = {}
-    for (env, variant), group in table.groupby(["env", "variant"], sort=True):
+    for (env, variant), group in _groups(table):
         runs = [g.sort_values("epoch") for _, g in group.groupby("folder")]
         n_epochs = min(len(r) for r in runs)
         success = np.stack([r.success_rate.to_numpy(float)[:n_epochs] for r in runs])
@@ -36,72 +65,167 @@ def curves(table: pd.DataFrame, x: str = "env_steps") -> Dict[tuple, dict]:
     return out
 
 
-def results_table(table: pd.DataFrame, last: int = 10, seed: int = 0) -> pd.DataFrame:
-    """Per env x variant: seeds, final success (mean of the last ``last`` evaluations) as mean, std, IQM with a 95%
-    stratified bootstrap CI, and env steps at which the mean curve first reaches 50/75/95% success."""
+def run_finals(table: pd.DataFrame, last: Optional[int] = None) -> pd.DataFrame:
+    """Per run, in report order: env, variant, folder, seed, ``final`` (its final success, the mean of its last
+    :func:`analysis.stats.final_window` evaluations: ``last``, by default the last 10%), ``evals`` (how many it
+    has), ``evals_used`` (how many ``final`` averages), and the budget at which it is taken: ``final_epoch`` and
+    ``final_env_steps`` of its last evaluation."""
     rows = []
-    scores_by = final_scores(table, last)
+    for (env, variant), group in _groups(table):
+        for folder, run in group.groupby("folder", sort=True):
+            run = run.sort_values("epoch")
+            success = run.success_rate.to_numpy(float)
+            rows.append({"env": env, "variant": variant, "folder": folder,
+                         "seed": run["seed"].iloc[0] if "seed" in run.columns else None,
+                         "final": final_score(success, last), "evals": len(success),
+                         "evals_used": final_window(len(success), last), "final_epoch": run.epoch.iloc[-1],
+                         "final_env_steps": run.env_steps.iloc[-1]})
+    columns = ["env", "variant", "folder", "seed", "final", "evals", "evals_used", "final_epoch", "final_env_steps"]
+    return pd.DataFrame(rows, columns=columns)
+
+
+def _window_columns(finals: pd.DataFrame) -> dict:
+    """What a results row's final success is taken over, across its runs: evaluations had and used, env steps."""
+    return {"evals_min": int(finals.evals.min()), "evals_max": int(finals.evals.max()),
+            "evals_used_min": int(finals.evals_used.min()), "evals_used_max": int(finals.evals_used.max()),
+            "final_env_steps_min": float(finals.final_env_steps.min()),
+            "final_env_steps_max": float(finals.final_env_steps.max())}
+
+
+def results_table(table: pd.DataFrame, last: Optional[int] = None, seed: int = 0) -> pd.DataFrame:
+    """Per env x variant: seeds, final success (see :func:`run_finals`) as mean, std, IQM with a 95% stratified
+    bootstrap CI (std and CI NaN for one seed), what it is taken over (evaluations, env steps of the last one), and
+    the env steps at which the mean curve over seeds first reaches 50/75/95% success."""
+    rows = []
+    finals = run_finals(table, last)
     env_curves = curves(table, "env_steps")
-    for (env, variant), scores in scores_by.items():
-        row = {"env": env, "variant": variant, "seeds": len(scores), **summarize_scores(scores, seed=seed)}
+    for (env, variant), runs in finals.groupby(["env", "variant"], sort=False):
+        summary = summarize_scores(runs.final, seed=seed)
+        row = {"env": env, "variant": variant, "seeds": summary.pop("n"), **summary, **_window_columns(runs)}
         curve = env_curves[(env, variant)]
+        mean_curve = curve["success"].mean(0)
         for threshold in THRESHOLDS:
-            row[f"steps_to_{int(threshold * 100)}"] = steps_to_threshold(curve["x"], curve["success"].mean(0), threshold)
+            row[f"steps_to_{int(threshold * 100)}"] = steps_to_threshold(curve["x"], mean_curve, threshold)
         rows.append(row)
-    envs = sorted({env for env, _ in scores_by})
+    envs = sorted(set(finals.env), key=str)
     if len(envs) > 1:
-        for variant in sorted({v for _, v in scores_by}):
-            per_env = [scores_by[(env, variant)] for env in envs if (env, variant) in scores_by]
-            if len(per_env) < len(envs):
+        for variant in variant_order(table):
+            runs = finals[finals.variant == variant]
+            per_env = [finite_scores(runs[runs.env == env].final) for env in envs]
+            if any(len(scores) == 0 for scores in per_env):
                 continue
-            pooled = np.concatenate(per_env)
-            low, high = stratified_bootstrap_ci(per_env, seed=seed)
-            row = {"env": ALL_ENVS, "variant": variant, "seeds": len(pooled), "mean": pooled.mean(),
-                   "std": pooled.std(ddof=1) if len(pooled) > 1 else 0.0, "iqm": iqm(pooled), "iqm_low": low,
-                   "iqm_high": high}
+            summary = summarize_scores(np.concatenate(per_env), seed=seed)
+            # The CI resamples within each env: an env with one seed adds no spread, so no interval unless all
+            # have two or more.
+            low, high = (stratified_bootstrap_ci(per_env, seed=seed) if min(map(len, per_env)) > 1
+                         else (float("nan"), float("nan")))
+            row = {"env": ALL_ENVS, "variant": variant, "seeds": summary.pop("n"), **summary, "iqm_low": low,
+                   "iqm_high": high, **_window_columns(runs)}
             row.update({f"steps_to_{int(t * 100)}": None for t in THRESHOLDS})
             rows.append(row)
     return pd.DataFrame(rows)
 
 
-def final_scores(table: pd.DataFrame, last: int) -> Dict[tuple, np.ndarray]:
-    scores = {}
-    for (env, variant), group in table.groupby(["env", "variant"], sort=True):
-        per_run = [final_score(g.sort_values("epoch").success_rate, last) for _, g in group.groupby("folder")]
-        scores[(env, variant)] = np.asarray(per_run)
-    return scores
+def final_scores(table: pd.DataFrame, last: Optional[int] = None) -> Dict[tuple, np.ndarray]:
+    """(env, variant) -> the final success of each of its runs (see :func:`run_finals`), in report order."""
+    finals = run_finals(table, last)
+    return {key: runs.final.to_numpy(float) for key, runs in finals.groupby(["env", "variant"], sort=False)}
 
 
-def improvement_table(table: pd.DataFrame, last: int = 10) -> pd.DataFrame:
-    """P(X > Y) of final success for every ordered pair of variants, per env and over all envs."""
-    scores = final_scores(table, last)
-    envs = sorted({env for env, _ in scores})
-    variants = sorted({v for _, v in scores})
+def improvement_table(table: pd.DataFrame, last: Optional[int] = None) -> pd.DataFrame:
+    """P(X > Y) of final success for every ordered pair of variants, per env and over all envs, with the seeds
+    compared on each side (``seeds_x``, ``seeds_y``).
+
+    NaN scores are left out (see :func:`analysis.stats.finite_scores`), never compared as losses or ties; where a
+    side has no score left, P is NaN (and the "all envs" row too, which would otherwise leave that env out)."""
+    scores = {key: finite_scores(values) for key, values in final_scores(table, last).items()}
+    envs = sorted({env for env, _ in scores}, key=str)
+    nan = float("nan")
     rows = []
-    for x, y in itertools.permutations(variants, 2):
+    for x, y in itertools.permutations(variant_order(table), 2):
         shared = [env for env in envs if (env, x) in scores and (env, y) in scores]
         for env in shared:
-            p = probability_of_improvement([scores[(env, x)]], [scores[(env, y)]])
-            rows.append({"env": env, "variant_x": x, "variant_y": y, "p_x_better": p})
+            xs, ys = scores[(env, x)], scores[(env, y)]
+            p = probability_of_improvement([xs], [ys]) if len(xs) and len(ys) else nan
+            rows.append({"env": env, "variant_x": x, "variant_y": y, "p_x_better": p, "seeds_x": len(xs),
+                         "seeds_y": len(ys)})
         if len(shared) > 1:
-            p = probability_of_improvement([scores[(e, x)] for e in shared], [scores[(e, y)] for e in shared])
-            rows.append({"env": ALL_ENVS, "variant_x": x, "variant_y": y, "p_x_better": p})
-    return pd.DataFrame(rows, columns=["env", "variant_x", "variant_y", "p_x_better"])
+            xs, ys = [scores[(e, x)] for e in shared], [scores[(e, y)] for e in shared]
+            comparable = all(len(a) and len(b) for a, b in zip(xs, ys))
+            p = probability_of_improvement(xs, ys) if comparable else nan
+            rows.append({"env": ALL_ENVS, "variant_x": x, "variant_y": y, "p_x_better": p,
+                         "seeds_x": sum(map(len, xs)), "seeds_y": sum(map(len, ys))})
+    return pd.DataFrame(rows, columns=["env", "variant_x", "variant_y", "p_x_better", "seeds_x", "seeds_y"])
+
+
+def budget_warnings(results: pd.DataFrame) -> List[str]:
+    """One line per env whose rows take final success at different budgets (env steps of the last evaluation),
+    between variants or between the runs of one variant: their final successes are not measured alike."""
+    warnings = []
+    if results is None or results.empty:
+        return warnings
+    for env, rows in results[results.env != ALL_ENVS].groupby("env", sort=False):
+        if rows.final_env_steps_min.min() == rows.final_env_steps_max.max():
+            continue
+        budgets = ", ".join(f"{v} at {_span(lo, hi, _count)}" for v, lo, hi in
+                            zip(rows.variant, rows.final_env_steps_min, rows.final_env_steps_max))
+        warnings.append(f"{env}: final success is taken at different budgets (env steps of the last evaluation): "
+                        f"{budgets}. A longer run has had more time to learn; compare these with care.")
+    return warnings
+
+
+def _count(value) -> str:
+    return f"{value:,.0f}"
+
+
+def _span(low, high, fmt=str) -> str:
+    """One value, or a range "low–high" where runs differ."""
+    return fmt(low) if low == high else f"{fmt(low)}–{fmt(high)}"
 
 
 def _steps(value) -> str:
     return "—" if value is None or (isinstance(value, float) and np.isnan(value)) else f"{value:,.0f}"
 
 
-def display_results(results: pd.DataFrame, last: int) -> pd.DataFrame:
-    """The results table as strings, for Markdown and LaTeX."""
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and np.isnan(value))
+
+
+def _mean_std(mean, std, n) -> str:
+    """mean ± std; with one seed (no spread measured) "0.700 (n = 1)"; "—" without a score."""
+    if _missing(mean):
+        return "—"
+    return f"{mean:.3f} (n = {n})" if _missing(std) else f"{mean:.3f} ± {std:.3f}"
+
+
+def _iqm_ci(value, low, high, n) -> str:
+    """IQM [low, high]; without a CI (one seed, or an env with one seed in an "all envs" row) the IQM and n."""
+    if _missing(value):
+        return "—"
+    if _missing(low) or _missing(high):
+        return f"{value:.3f} (n = {n})" if n == 1 else f"{value:.3f} (no CI: an env has n = 1)"
+    return f"{value:.3f} [{low:.3f}, {high:.3f}]"
+
+
+def display_results(results: pd.DataFrame, last: Optional[int] = None) -> pd.DataFrame:
+    """The results table as strings, for Markdown and LaTeX. Headers name the final-success window and the
+    statistic of the steps-to columns; "final over" and "final at" say per row what final success is taken over."""
+    seeds = results.seeds.astype(int)
+    window = final_window_label(last)
     return pd.DataFrame({
         "env": results.env,
         "variant": results.variant,
-        "seeds": results.seeds.astype(int).astype(str),
-        f"final success (last {last}), mean ± std": [f"{m:.3f} ± {s:.3f}" for m, s in zip(results["mean"], results["std"])],
-        "IQM [95% CI]": [f"{q:.3f} [{lo:.3f}, {hi:.3f}]" for q, lo, hi in zip(results.iqm, results.iqm_low, results.iqm_high)],
-        **{f"steps to {int(t * 100)}%": [_steps(v) for v in results[f"steps_to_{int(t * 100)}"]] for t in THRESHOLDS},
+        "seeds": seeds.astype(str),
+        f"final success ({window}), mean ± std": [_mean_std(m, s, n) for m, s, n in
+                                                   zip(results["mean"], results["std"], seeds)],
+        "IQM [95% CI]": [_iqm_ci(q, lo, hi, n) for q, lo, hi, n in
+                         zip(results.iqm, results.iqm_low, results.iqm_high, seeds)],
+        "final over": [f"last {_span(u0, u1)} of {_span(e0, e1)} evals" for u0, u1, e0, e1 in
+                       zip(results.evals_used_min, results.evals_used_max, results.evals_min, results.evals_max)],
+        "final at (env steps)": [_span(lo, hi, _count) for lo, hi in
+                                 zip(results.final_env_steps_min, results.final_env_steps_max)],
+        **{f"env steps to {int(t * 100)}% ({STEPS_STATISTIC})": [_steps(v) for v in results[f"steps_to_{int(t * 100)}"]]
+           for t in THRESHOLDS},
     })
 
 
@@ -115,7 +239,7 @@ def to_markdown(frame: pd.DataFrame) -> str:
 def to_latex(frame: pd.DataFrame) -> str:
     def escape(text: str) -> str:
         for raw, latex in (("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("_", r"\_"), ("#", r"\#"),
-                           ("±", r"$\pm$"), ("—", "---")):
+                           ("±", r"$\pm$"), ("—", "---"), ("–", "--")):
             text = text.replace(raw, latex)
         return text
 

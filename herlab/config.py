@@ -275,6 +275,11 @@ class Config:
     vector_env: str = "sync"  # sync: envs in this process; async: one subprocess per env
 
 
+# Top-level keys that change how a run is shown, scheduled or stored, never its results: left out of the run's
+# config hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs).
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart")
+
+
 # The schema of every option of every group with more than one schema: conf/<group>/<option>.yaml names
 # ``<option>_schema`` first in its defaults list.
 SCHEMAS: Dict[str, Dict[str, type]] = {

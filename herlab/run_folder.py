@@ -26,6 +26,8 @@ from typing import Iterator, Optional
 
 from omegaconf import OmegaConf
 
+from herlab.config import NON_RESULT_KEYS
+
 METRICS_COLUMNS = (
     "epoch",
     "env_steps",
@@ -60,10 +62,6 @@ class RunFolderBusy(RunFolderError):
 class RunFolderCorrupt(RunFolderError):
     """What the folder holds cannot be continued (a damaged checkpoint, one of another config, metrics rows lost);
     an unfinished run is marked failed with this reason."""
-
-
-# Keys that change how a run is shown or scheduled, never its results.
-NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart")
 
 
 def _digest(values: dict) -> str:

@@ -87,7 +87,7 @@ def test_report_on_synthetic_runs(tmp_path):
     (sweep / "never" / ".hydra").mkdir(parents=True)
     (sweep / "never" / ".hydra" / "config.yaml").write_text(yaml.safe_dump({"env": {"name": "fetch_push"}, "seed": 9}))
 
-    assert analysis_main([str(sweep), "--last", "2"]) == 0
+    assert analysis_main([str(sweep), "--last", "2"]) == 1  # the report is written; runs were left out
     out = sweep / "report"
     for name in ("runs.csv", "learning_curves.png", "learning_curves.pdf", "results.csv", "results.md",
                  "results.tex", "probability_of_improvement.csv", "summary.md"):

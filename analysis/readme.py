@@ -1,0 +1,124 @@
+"""report/README.md: the report to read (GitHub renders it): the command, which runs it counts, every figure with a
+one-line caption, and the tables. summary.md keeps the details of every run left out."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, Mapping, Optional, Sequence
+
+from analysis.aggregate import AggregateFiles
+
+FIGURE_TITLES = {
+    "learning_curves": "Learning curves",
+    "aggregate_metrics": "Aggregate metrics",
+    "performance_profile": "Performance profile",
+    "probability_of_improvement": "Probability of improvement",
+    "sample_efficiency": "Sample efficiency",
+}
+FILE_NOTES = {
+    "runs.csv": "every run × evaluation with its config, variant, status and folder",
+    "results.csv": "per env × variant: seeds, final success (mean ± std, IQM with CI), steps to 50/75/95%",
+    "results.md": "the results table (Markdown)",
+    "results.tex": "the results table (LaTeX, booktabs)",
+    "probability_of_improvement.csv": "P(X > Y) of final success per env and over all envs",
+    "probability_of_improvement.md": "the same (Markdown)",
+    "probability_of_improvement_ci.csv": "P(X > Y) with 95% stratified bootstrap CIs, every ordered pair",
+    "probability_of_improvement_ci.md": "the same over all envs, each pair once (Markdown)",
+    "aggregate_metrics.csv": "median, IQM, mean, optimality gap of final success with 95% CIs, per variant",
+    "aggregate_metrics.md": "the same (Markdown)",
+    "summary.md": "the command, and every run left out (failed, running, incomplete) or counted once, with why",
+    "README.md": "this page",
+}
+
+
+def display_table(shown, labels: Mapping[str, str] = ()) -> str:
+    """A results table (tables.display_results) for the README: env and variant columns in display names
+    (results.md keeps the raw ones)."""
+    from analysis import figures
+    from analysis.tables import to_markdown
+
+    shown = shown.copy()
+    shown["env"] = [e if e == "all envs" else figures.env_display(str(e), labels) for e in shown.env]
+    variants = figures.display_names(list(dict.fromkeys(shown.variant)), labels)
+    shown["variant"] = [variants[v] for v in shown.variant]
+    return to_markdown(shown)
+
+
+def command_text(inputs: Sequence[Path], x: str, band: str, last: Optional[int], smooth: int,
+                 labels_path: Optional[Path], reps: int, default_reps: int) -> str:
+    parts = ["python -m analysis", *map(str, inputs), f"--x {x}", f"--band {band}"]
+    if last is not None:
+        parts.append(f"--last {last}")
+    if smooth > 1:
+        parts.append(f"--smooth {smooth}")
+    if labels_path is not None:
+        parts.append(f"--labels {labels_path}")
+    if reps != default_reps:
+        parts.append(f"--bootstrap-reps {reps}")
+    return " ".join(parts)
+
+
+def _figure(stem: str, caption: str, out: Path) -> list:
+    if not (out / f"{stem}.png").exists():
+        return []
+    return [f"### {FIGURE_TITLES[stem]}", "", f"![{FIGURE_TITLES[stem]}]({stem}.png)", "",
+            f"*{caption}* ([PDF]({stem}.pdf))", ""]
+
+
+def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], env_names: Mapping[str, str],
+                variant_names: Mapping[str, str], seeds: Mapping[str, str], final: str, curve_caption: str,
+                aggregate: Optional[AggregateFiles], results_markdown: Optional[str],
+                written: Sequence[Path]) -> str:
+    left_out: Dict[str, int] = {}
+    for run in run_set.excluded:
+        left_out[run.status] = left_out.get(run.status, 0) + 1
+    duplicates = len(getattr(run_set, "duplicates", []))
+    lines = ["# herlab report", "", "```bash", command, "```", ""]
+    runs = (f"**Runs**: {len(run_set.runs)} found, {len(run_set.included)} included (completed), "
+            f"{len(run_set.excluded)} left out")
+    if left_out:
+        runs += " (" + ", ".join(f"{n} {status}" for status, n in sorted(left_out.items())) + ")"
+    if duplicates:
+        runs += f", {duplicates} duplicate{'s' if duplicates > 1 else ''} counted once"
+    lines += [runs + ". Every run left out or counted once, with why: [summary.md](summary.md).", ""]
+    if env_names:
+        lines.append("- **Envs**: " + ", ".join(f"{name} (`{raw}`)" for raw, name in env_names.items()) + ".")
+    if variant_names:
+        told = ", ".join(f"`{k}`" for k in variant_keys) if variant_keys else "nothing but env and seed"
+        lines.append(f"- **Variants** (told apart by {told}): "
+                     + "; ".join(f"{name} (`{raw}`, {seeds[raw]} seed{'' if seeds[raw] == '1' else 's'})"
+                                 for raw, name in variant_names.items()) + ".")
+    lines += [f"- **Final success** of a run: {final}.", ""]
+    if not run_set.included:
+        lines += ["No run completed, so there is nothing to draw.", ""]
+    else:
+        lines += ["## Figures", ""]
+        lines += _figure("learning_curves", curve_caption, out)
+        if aggregate is not None:
+            if aggregate.skipped:
+                lines += [f"No aggregate figures: {aggregate.skipped}.", ""]
+            else:
+                names = ", ".join(env_names.get(e, e) for e in aggregate.envs)
+                lines += [f"Aggregates over the envs every variant ran ({names}): "
+                          + "; ".join(aggregate.subtitle.splitlines()) + ".", ""]
+                for stem, caption in aggregate.figures.items():
+                    lines += _figure(stem, caption, out)
+        lines += ["## Tables", ""]
+        if results_markdown:
+            lines += ["### Results per env ([results.md](results.md), with display names)", "", results_markdown, ""]
+        if aggregate is not None and aggregate.metrics_markdown:
+            lines += ["### Aggregate metrics over envs (aggregate_metrics.md)", "", aggregate.metrics_markdown, ""]
+        if aggregate is not None and aggregate.improvement_markdown:
+            where = "over all envs" if len(aggregate.envs) > 1 else f"on {aggregate.envs[0]}"
+            lines += [f"### Probability of improvement {where} (probability_of_improvement_ci.md)", "",
+                      aggregate.improvement_markdown, ""]
+    lines += ["## Files", ""]
+    for path in written:
+        if path.suffix in (".png", ".pdf"):
+            if path.suffix == ".png":
+                lines.append(f"- [{path.name}]({path.name}), [{path.stem}.pdf]({path.stem}.pdf): "
+                             f"{FIGURE_TITLES.get(path.stem, path.stem).lower()}")
+            continue
+        note = f": {FILE_NOTES[path.name]}" if path.name in FILE_NOTES else ""
+        lines.append(f"- [{path.name}]({path.name}){note}")
+    return "\n".join(lines) + "\n"
