@@ -238,14 +238,37 @@ class BitFlipConfig(EnvConfig):
 
 @dataclass
 class BudgetConfig:
-    """How long a run trains: epochs x cycles x (episodes, then batches), then eval episodes each epoch."""
+    """How long a run trains: epochs x cycles x (episodes, then batches), then eval episodes each epoch.
+
+    ``workers`` emulates the N MPI workers of OpenAI baselines (the HER paper's code) in one process: each worker
+    collects ``episodes_per_cycle`` episodes per cycle, takes its gradient on its own ``batch_size`` transitions and
+    the gradients are averaged, and each runs ``eval_episodes`` test episodes. The mean of N workers' mean losses
+    over ``batch_size`` transitions each is the mean loss over their union, so one learner taking each gradient step
+    on N x ``batch_size`` transitions follows the same schedule (README, workers).
+    """
 
     epochs: int = MISSING
     cycles: int = MISSING
-    episodes_per_cycle: int = MISSING
+    episodes_per_cycle: int = MISSING  # per worker
     batches_per_cycle: int = MISSING
-    batch_size: int = MISSING
-    eval_episodes: int = MISSING
+    batch_size: int = MISSING  # per worker
+    eval_episodes: int = MISSING  # per worker
+    workers: int = 1
+
+    @property
+    def cycle_episodes(self) -> int:
+        """Episodes collected per cycle by all workers."""
+        return self.workers * self.episodes_per_cycle
+
+    @property
+    def update_batch_size(self) -> int:
+        """Transitions in one gradient step: every worker's batch."""
+        return self.workers * self.batch_size
+
+    @property
+    def test_episodes(self) -> int:
+        """Test episodes per epoch, all workers'."""
+        return self.workers * self.eval_episodes
 
 
 # -- the whole run ------------------------------------------------------------------------------------------------

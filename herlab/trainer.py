@@ -220,25 +220,25 @@ class Trainer:
         train_successes: List[bool] = []
         stats: List[TrainStats] = []
         for cycle in range(budget.cycles):
-            for episode in collect_episodes(self.train_env, self.agent, self.task, budget.episodes_per_cycle, True):
+            for episode in collect_episodes(self.train_env, self.agent, self.task, budget.cycle_episodes, True):
                 slot = self.buffer.add_episode(episode)
                 self.agent.normalizer.update(episode, self.buffer, slot)
                 self.env_steps += episode.length
                 train_successes.append(episode.success)
             if budget.batches_per_cycle > 0:
-                cycle_stats = self.agent.train(budget.batches_per_cycle, budget.batch_size)
+                cycle_stats = self.agent.train(budget.batches_per_cycle, budget.update_batch_size)
                 check_finite(cycle_stats, self.epoch, cycle)
                 stats.append(cycle_stats)
                 self.agent.update_targets()
             if bar is not None:
                 bar.update(1)
-        evals = [e.success for e in collect_episodes(self.eval_env, self.agent, self.task, budget.eval_episodes, False)]
+        evals = [e.success for e in collect_episodes(self.eval_env, self.agent, self.task, budget.test_episodes, False)]
         self.wall_s += time.perf_counter() - start
         actor_losses = [s.actor_loss for s in stats if s.actor_loss is not None]
         row = dict(
             epoch=self.epoch,
             env_steps=self.env_steps,
-            episodes=(self.epoch + 1) * budget.cycles * budget.episodes_per_cycle,
+            episodes=(self.epoch + 1) * budget.cycles * budget.cycle_episodes,
             updates=self.agent.n_updates,
             success_rate=float(np.mean(evals)),
             train_success_rate=float(np.mean(train_successes)),

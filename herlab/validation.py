@@ -34,14 +34,15 @@ def validate(cfg: Config) -> None:
     require(cfg.n_envs >= 1, "n_envs", cfg.n_envs, "an integer >= 1")
     require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
     budget = cfg.budget
-    for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes"):
+    for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes", "workers"):
         require(getattr(budget, key) >= 1, f"budget.{key}", getattr(budget, key), "an integer >= 1")
     require(budget.batches_per_cycle >= 0, "budget.batches_per_cycle", budget.batches_per_cycle, "an integer >= 0")
     require(
-        budget.episodes_per_cycle % cfg.n_envs == 0,
+        budget.cycle_episodes % cfg.n_envs == 0,
         "n_envs",
         cfg.n_envs,
-        f"a divisor of budget.episodes_per_cycle={budget.episodes_per_cycle} (a cycle collects whole rounds)",
+        f"a divisor of budget.workers x budget.episodes_per_cycle={budget.cycle_episodes} (a cycle collects whole "
+        "rounds)",
     )
 
     spec = algo.check_algo_config(cfg.algo)
@@ -63,7 +64,7 @@ def check_memory(cfg: Config, task: env.GoalTask) -> None:
     needs = {
         "buffer.size": buffer.memory_bytes(cfg.buffer, task, cfg.strategy.name),
         "algo.net_arch": algo.network_bytes(cfg.algo, task),
-        "budget.batch_size": algo.batch_bytes(cfg.algo, task, cfg.budget.batch_size),
+        "budget.batch_size": algo.batch_bytes(cfg.algo, task, cfg.budget.update_batch_size),
     }
     available = machine_memory_bytes()
     total = sum(needs.values())

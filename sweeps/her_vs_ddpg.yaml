@@ -1,6 +1,7 @@
 # @package _global_
 # Question: does hindsight relabeling make DDPG learn the Fetch tasks from sparse rewards at all?
 # Source: the robot-grasping report (seed 004): DDPG vs DDPG+HER on Reach, Push, Slide and PickAndPlace.
+# Workers: 8 for Push, Slide and PickAndPlace, 1 for Reach, as seed 004 trained them (conf/preset_task/her_vs_ddpg.yaml).
 # Run: python -m herlab +sweep=her_vs_ddpg            (add budget=tiny seed=0 for a smoke test)
 defaults:
   - override /budget: paper

@@ -1,8 +1,9 @@
 # @package _global_
 # Question: does prioritized replay help HER on Slide and PickAndPlace, and does seeding env/numpy/torch with one
 # seed or with independent seeds change the result?
-# Source: the HER+PER report (seed 002), Table 1 and section 5.3 (200 epochs there; paper budget here).
+# Source: the HER+PER report (seed 002), Table 1 and section 5.3.
 # Run: python -m herlab +sweep=per_vs_her
+# Budget: seed 002's, one worker (conf/preset_task/per_vs_her.yaml on budget=paper): 200 epochs of 50 cycles x (2 roll-outs of 50 steps, 40 batches).
 defaults:
   - override /budget: paper
 

@@ -2,6 +2,7 @@
 # Question: does a shaped (dense) reward help, with or without HER? The HER paper found shaping hurt on Fetch.
 # Source: the HER lecture (seed 000), "Reward shaping performance" (Figure 5), on Push.
 # Run: python -m herlab +sweep=shaped
+# Workers: 8, as the HER paper trained Push (the HER paper's reward-shaping figure); conf/preset_task/shaped.yaml sets budget.workers=8 on budget=paper.
 defaults:
   - override /budget: paper
 

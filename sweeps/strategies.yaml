@@ -2,6 +2,7 @@
 # Question: which goal strategy works best: final, future, episode or random?
 # Source: the HER lecture (seed 000), "Choosing different goals" (the HER paper's strategy comparison), on Push.
 # Run: python -m herlab +sweep=strategies
+# Workers: 8, as the HER paper trained Push (the HER paper's strategy comparison); conf/preset_task/strategies.yaml sets budget.workers=8 on budget=paper.
 defaults:
   - override /budget: paper
 

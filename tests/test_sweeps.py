@@ -129,3 +129,24 @@ def test_a_sweep_rerun_with_another_config_is_refused_and_the_sweep_fails(tmp_pa
     assert len(infos) == 2 and all(info["status"] == "completed" for info in infos)
     third = run_cli(common, cwd=tmp_path)  # the first sweep's config again: both runs skipped, a clean exit
     assert third.returncode == 0, third.stderr[-2000:]
+
+
+@pytest.mark.parametrize("preset,overrides,workers,epochs", [
+    ("her_vs_ddpg", ["env=fetch_reach"], 1, 50),  # seed 004: Reach in one thread
+    ("her_vs_ddpg", ["env=fetch_push", "buffer=uniform"], 8, 50),  # ... the others in eight
+    ("her_vs_ddpg", ["env=fetch_slide"], 8, 50),
+    ("her_vs_ddpg", ["env=fetch_pick_and_place"], 8, 50),
+    ("strategies", ["strategy=final"], 8, 50),  # the HER paper's 8 workers
+    ("k", ["k=16"], 8, 50),
+    ("shaped", ["env=fetch_push_dense", "buffer=uniform"], 8, 50),
+    ("per_vs_her", ["env=fetch_slide", "buffer=per"], 1, 200),  # seed 002: one worker, 200 epochs
+    ("noise_algo", ["noise=ou", "algo=td3"], 1, 200),
+    ("k", ["budget=tiny"], 1, 2),  # a smoke test stays tiny
+    ("per_vs_her", ["budget=tiny"], 1, 2),
+    ("k", ["budget.workers=2"], 2, 50),  # the command line beats the preset
+])
+def test_presets_run_their_seeds_worker_counts(preset, overrides, workers, epochs):
+    from conftest import typed_cfg
+
+    budget = typed_cfg([f"+sweep={preset}", *overrides]).budget
+    assert (budget.workers, budget.epochs) == (workers, epochs)

@@ -1,0 +1,4 @@
+# Settings of the `k` preset (sweeps/k.yaml): the HER paper's 8 workers on Push.
+# Refines budget=paper only, so another budget on the command line (budget=tiny) skips it; budget.workers=N beats it.
+defaults:
+  - optional her_paper_workers@budget: ${budget}
