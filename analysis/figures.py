@@ -104,7 +104,7 @@ def _value_text(key: str, value: str) -> str:
     if key == "noise":
         return NOISE_NAMES.get(value, value)
     if key == "env.n_bits":
-        return f"n = {value} bits"
+        return f"{value} bits"
     if key in KEY_PREFIXES:
         return KEY_PREFIXES[key] + value
     name = KEY_NAMES.get(key, key.split(".")[-1].replace("_", " "))

@@ -1,0 +1,5 @@
+- env=fetch_reach
+- buffer=her
+- seed=1
+- +sweep=hgr
+- progress=False

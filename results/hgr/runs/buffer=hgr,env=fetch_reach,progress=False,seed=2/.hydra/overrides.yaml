@@ -1,0 +1,5 @@
+- env=fetch_reach
+- buffer=hgr
+- seed=2
+- +sweep=hgr
+- progress=False

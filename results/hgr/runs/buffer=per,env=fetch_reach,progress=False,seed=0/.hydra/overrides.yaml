@@ -1,0 +1,5 @@
+- env=fetch_reach
+- buffer=per
+- seed=0
+- +sweep=hgr
+- progress=False

@@ -1,0 +1,5 @@
+- env=fetch_reach
+- buffer=per
+- seed=2
+- +sweep=hgr
+- progress=False
