@@ -177,11 +177,17 @@ class ReplayBuffer:
         relabeled, goal_episode, goal_state = self.relabel(ep, t)
         return Draw(ep, t, relabeled, goal_episode, goal_state, weight=np.ones(n, dtype=np.float32))
 
+    def goals(self, ep, t, relabeled, goal_episode, goal_state) -> np.ndarray:
+        """The goal of each drawn transition: its desired goal, or for a relabeled one the achieved goal of the state
+        its strategy chose."""
+        goal = self.desired_goal[ep, t]
+        goal[relabeled] = self.achieved_goal[goal_episode[relabeled], goal_state[relabeled]]
+        return goal
+
     def sample(self, batch_size: int) -> GoalBatch:
         """A minibatch of ``batch_size`` transitions, goals relabeled and rewards recomputed."""
         d = self.draw(batch_size)
-        goal = self.desired_goal[d.episode, d.t]
-        goal[d.relabeled] = self.achieved_goal[d.goal_episode[d.relabeled], d.goal_state[d.relabeled]]
+        goal = self.goals(d.episode, d.t, d.relabeled, d.goal_episode, d.goal_state)
         next_achieved = self.achieved_goal[d.episode, d.t + 1]
         return GoalBatch(
             observation=self.observation[d.episode, d.t],
@@ -205,9 +211,7 @@ class ReplayBuffer:
         ep = np.full(n, slot, dtype=np.int64)
         t = self.rng.integers(0, self.lengths[slot], size=n)
         relabeled, goal_episode, goal_state = self.relabel(ep, t)
-        goal = self.desired_goal[ep, t]
-        goal[relabeled] = self.achieved_goal[goal_episode[relabeled], goal_state[relabeled]]
-        return self.observation[ep, t], goal
+        return self.observation[ep, t], self.goals(ep, t, relabeled, goal_episode, goal_state)
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
         """Receive |TD error| of a sampled batch after a gradient step; uniform replay ignores it."""

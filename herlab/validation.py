@@ -61,18 +61,18 @@ def validate(cfg: Config) -> None:
 
 def check_memory(cfg: Config, task: env.GoalTask) -> None:
     """Refuse a run that could only end in an out-of-memory error, saying what it would need."""
+    # key -> (its value, the bytes it costs)
     needs = {
-        "buffer.size": buffer.memory_bytes(cfg.buffer, task, cfg.strategy.name),
-        "algo.net_arch": algo.network_bytes(cfg.algo, task),
-        "budget.batch_size": algo.batch_bytes(cfg.algo, task, cfg.budget.update_batch_size),
+        "buffer.size": (cfg.buffer.size, buffer.memory_bytes(cfg.buffer, task, cfg.strategy.name)),
+        "algo.net_arch": (cfg.algo.net_arch, algo.network_bytes(cfg.algo, task)),
+        "budget.batch_size": (cfg.budget.batch_size, algo.batch_bytes(cfg.algo, task, cfg.budget.update_batch_size)),
     }
     available = machine_memory_bytes()
-    total = sum(needs.values())
+    total = sum(cost for _, cost in needs.values())
     if total > available:
-        key = max(needs, key=needs.get)
-        parts = ", ".join(f"{k}: {_gib(v)}" for k, v in needs.items())
-        value = getattr(cfg.buffer, "size") if key == "buffer.size" else (
-            cfg.algo.net_arch if key == "algo.net_arch" else cfg.budget.batch_size)
+        key = max(needs, key=lambda k: needs[k][1])  # the largest share is the value to make smaller
+        value = needs[key][0]
+        parts = ", ".join(f"{k}: {_gib(cost)}" for k, (_, cost) in needs.items())
         raise ConfigError(
             f"{key}={value!r} is not allowed: this run would need {_gib(total)} of memory ({parts}; "
             f"env={cfg.env.name} has observations of {task.obs_dim} and goals of {task.goal_dim}), this machine has "
