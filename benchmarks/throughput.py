@@ -3,13 +3,16 @@
     python benchmarks/throughput.py            # FetchPush, paper schedule, 2 epochs x 50 cycles per run
     python benchmarks/throughput.py --quick    # 1 epoch x 10 cycles per run, fewer repeats
 
-Everything runs with one torch thread. Sections:
+Everything runs with one torch thread, except the 8-worker rows that say otherwise. Sections:
 
 1. env steps/s of whole training runs (FetchPush, paper schedule: cycles of 2 episodes then 40 batches of 256,
    3x256 nets, 10 test episodes per epoch) for herlab and for plain SB3 DDPG/TD3 + HerReplayBuffer (future, k=4)
    configured the same (SB3 evaluates through EvalCallback at the same points); herlab with per and hgr; herlab
    with n_envs = 1, 2, 4 (4 episodes per cycle, subprocess envs). Each run has a fresh process to itself; runs
    are interleaved over rounds so machine drift cancels; the table shows the median over rounds.
+   Then 8 emulated workers (budget.workers=8, the schedule of the Push, Slide and PickAndPlace presets: 16
+   episodes per cycle in 16 envs, 40 batches of 2048, 80 test episodes): float32 and bfloat16, at 1 torch thread
+   and at all cores, and with the 16 envs in subprocesses (`--workers` runs only this table).
 2. The cost of one gradient update (DDPG, batch 256): herlab, SB3, and a minimal PyTorch loop of the same networks
    (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes; the same with 3x8
    nets, where what is measured is each implementation's own cost per step.
@@ -44,7 +47,7 @@ sys.path.insert(0, str(REPO))
 ENV_ID = "FetchPush-v4"
 
 
-def herlab_config(overrides):
+def herlab_config(overrides, threads: int = 1):
     from hydra import compose, initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
@@ -56,25 +59,27 @@ def herlab_config(overrides):
     with initialize_config_dir(config_dir=str(REPO / "conf"), version_base="1.3"):
         cfg = to_config(compose(config_name="config", overrides=list(overrides)))
     validate(cfg)
-    cfg.torch_threads = 1
+    cfg.torch_threads = threads
     return cfg
 
 
 def schedule(epochs: int, cycles: int, episodes: int = 2):
+    # n_envs=1: one env, as the SB3 and minimal-loop runs it is compared with (herlab's default steps a cycle's 2
+    # episodes together); the n_envs rows vary it.
     return ["env=fetch_push", "budget=paper", f"budget.epochs={epochs}", f"budget.cycles={cycles}",
-            f"budget.episodes_per_cycle={episodes}", "progress=false"]
+            f"budget.episodes_per_cycle={episodes}", "n_envs=1", "progress=false"]
 
 
-def herlab_steps_per_s(overrides) -> float:
+def herlab_steps_per_s(overrides, threads: int = 1) -> float:
     from herlab.trainer import train
 
-    cfg = herlab_config(overrides)
+    cfg = herlab_config(overrides, threads)
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
         train(cfg, Path(folder))
         wall = time.perf_counter() - start
     b = cfg.budget
-    return b.epochs * b.cycles * b.episodes_per_cycle * 50 / wall
+    return b.epochs * b.cycles * b.cycle_episodes * 50 / wall
 
 
 def sb3_steps_per_s(algo: str, epochs: int, cycles: int) -> float:
@@ -431,12 +436,37 @@ def whole_runs(epochs: int, cycles: int) -> dict:
     return runs
 
 
+WORKERS = ["env=fetch_push", "budget=paper", "budget.workers=8", "budget.epochs=1", "progress=false"]
+
+
+def worker_runs(cycles: int) -> dict:
+    """8 emulated workers on FetchPush (16 episodes per cycle in 16 envs, 40 gradient steps on 2048 transitions, 80
+    test episodes): the schedule of the 8-worker presets, at 1 torch thread and at all cores, float32 and bfloat16,
+    and with the 16 envs in subprocesses. Table row -> function returning env steps/s."""
+    cores = len(os.sched_getaffinity(0))
+    base = WORKERS + [f"budget.cycles={cycles}"]
+    runs = {}
+    for precision in ("float32", "bfloat16"):
+        for threads in sorted({1, cores}):
+            runs[f"{precision}, {threads} thread(s)"] = (
+                lambda p=precision, t=threads: herlab_steps_per_s(base + [f"algo.precision={p}"], threads=t)
+            )
+    runs[f"bfloat16, {cores} thread(s), vector_env=async"] = lambda: herlab_steps_per_s(
+        base + ["algo.precision=bfloat16", "vector_env=async"], threads=cores
+    )
+    return runs
+
+
+def all_runs(epochs: int, cycles: int) -> dict:
+    return {**whole_runs(epochs, cycles), **{f"workers=8: {k}": v for k, v in worker_runs(cycles).items()}}
+
+
 def run_alone(name: str, epochs: int, cycles: int) -> None:
     """Child process of :func:`isolated`: one short run of the same kind first, so that one-time imports
     (torch._dynamo comes with the first Adam) and caches are not charged to the timed run; then the timed run."""
     th.set_num_threads(1)
-    whole_runs(1, 1)[name]()
-    print(json.dumps(whole_runs(epochs, cycles)[name]()))
+    all_runs(1, 1)[name]()
+    print(json.dumps(all_runs(epochs, cycles)[name]()))
 
 
 def isolated(name: str, epochs: int, cycles: int) -> float:
@@ -448,10 +478,29 @@ def isolated(name: str, epochs: int, cycles: int) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
+def worker_table(cycles: int, rounds: int) -> None:
+    """The 8-emulated-workers table: env steps/s of each :func:`worker_runs` row, as a ratio to float32 on 1 thread."""
+    names = [f"workers=8: {k}" for k in worker_runs(cycles)]
+    rates = {name: [] for name in names}
+    for r in range(rounds):
+        for name in names:
+            rates[name].append(isolated(name, 1, cycles))
+            print(f"  round {r + 1}/{rounds}: {name}: {rates[name][-1]:.1f} env steps/s", flush=True)
+    median = {name: statistics.median(v) for name, v in rates.items()}
+    base = median[names[0]]
+    print(f"\n## 8 emulated workers, FetchPush: 1 epoch x {cycles} cycles x (16 episodes, 40 batches of 2048), 80 test "
+          f"episodes, 16 envs, median of {rounds} round(s)\n")
+    print("| run | env steps/s | ratio to float32, 1 thread |")
+    print("| --- | ---: | ---: |")
+    for name, value in median.items():
+        print(f"| {name.removeprefix('workers=8: ')} | {value:.1f} | {value / base:.2f}x |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="1 epoch x 10 cycles per run, 1 round")
     parser.add_argument("--rounds", type=int, default=None)
+    parser.add_argument("--workers", action="store_true", help="only the 8-emulated-workers table")
     parser.add_argument("--run", help=argparse.SUPPRESS)  # internal: one whole run, in the child of isolated()
     parser.add_argument("--epochs", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--cycles", type=int, help=argparse.SUPPRESS)
@@ -461,6 +510,9 @@ def main() -> None:
     th.set_num_threads(1)
     epochs, cycles = (1, 10) if args.quick else (2, 50)
     rounds = args.rounds or (1 if args.quick else 2)
+    worker_cycles = 5 if args.quick else 20
+    if args.workers:
+        return worker_table(worker_cycles, rounds)
 
     names = list(whole_runs(epochs, cycles))
     rates = {name: [] for name in names}
@@ -479,6 +531,8 @@ def main() -> None:
         # n_envs rows collect 4 episodes per cycle (half the updates per env step): no like-for-like SB3 run
         ratio = "—" if "n_envs" in name else f"{value / base:.2f}x"
         print(f"| {name} | {value:.1f} | {ratio} |")
+
+    worker_table(worker_cycles, rounds)
 
     costs = update_costs(200 if not args.quick else 50)
     narrow = update_costs(400 if not args.quick else 100, width=8)

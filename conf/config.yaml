@@ -16,9 +16,9 @@ defaults:
 k: 4
 seed: 0
 seeding: shared
-torch_threads: null  # 1 per run, or cores / jobs with hydra/launcher=joblib
+torch_threads: null  # null: all cores when one run trains at a time, cores / jobs with hydra/launcher=joblib
 checkpoint: true
-n_envs: 1
+n_envs: null  # null: one env per episode of a cycle (budget.workers x budget.episodes_per_cycle)
 vector_env: sync
 progress: true
 

@@ -36,16 +36,28 @@ register()
 log = logging.getLogger("herlab")
 
 
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity, which a container or ``taskset`` can narrow)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
 def resolve_torch_threads(config: Config) -> None:
-    """``torch_threads=null``: 1 per run, or the cores shared out among the joblib launcher's parallel jobs."""
+    """``torch_threads=null``: all cores for a run that trains alone (a single run, or the basic launcher's runs one
+    after another); the cores shared out among the joblib launcher's parallel jobs; 1 under other launchers
+    (submitit, ray), which may start any number of jobs on one machine at once."""
     if config.torch_threads is not None:
         return
-    launcher = HydraConfig.get().launcher
-    cores = os.cpu_count() or 1
-    if "joblib" in str(launcher.get("_target_", "")).lower():
-        n_jobs = launcher.get("n_jobs") or -1
+    target = str(HydraConfig.get().launcher.get("_target_", "")).lower()
+    cores = available_cores()
+    if "joblib" in target:
+        n_jobs = HydraConfig.get().launcher.get("n_jobs") or -1
         jobs = cores if n_jobs < 0 else n_jobs
         config.torch_threads = max(1, cores // max(1, jobs))
+    elif "basic" in target or not target:
+        config.torch_threads = cores
     else:
         config.torch_threads = 1
 

@@ -290,12 +290,20 @@ class Config:
     k: int = DEFAULT_K  # relabeled goals per real one: relabel probability 1 - 1/(1+k)
     seed: int = 0  # in [0, 2^32)
     seeding: Seeding = Seeding.shared
-    torch_threads: Optional[int] = None  # None: 1, or cores / parallel jobs under the joblib launcher
+    torch_threads: Optional[int] = None  # None: all cores for one run at a time, cores / jobs under joblib
     progress: bool = True  # tqdm progress bar
     checkpoint: bool = True  # write checkpoint.pt after every epoch, so a rerun continues an interrupted run
     restart: bool = False  # discard what the run folder holds (metrics, checkpoint) and train from scratch
-    n_envs: int = 1  # envs stepped together to collect a cycle's episodes (one batched policy forward per step)
+    # envs stepped together to collect a cycle's episodes (one batched policy forward per step); None: one per
+    # episode of a cycle (budget.workers x episodes_per_cycle), as each baselines worker steps its rollouts together
+    n_envs: Optional[int] = None
     vector_env: str = "sync"  # sync: envs in this process; async: one subprocess per env
+
+
+    @property
+    def envs(self) -> int:
+        """The number of envs a run steps together: ``n_envs``, or all of a cycle's episodes when it is None."""
+        return self.n_envs if self.n_envs is not None else self.budget.cycle_episodes
 
 
 # Top-level keys that change how a run is shown, scheduled or stored, never its results: left out of the run's

@@ -194,7 +194,11 @@ class Trainer:
 
     def __init__(self, cfg: Config) -> None:
         self.cfg = cfg
-        th.set_num_threads(cfg.torch_threads or 1)
+        # Acting runs the actor on a handful of states per step, where extra threads cost more in wake-ups than
+        # they save (a batch of 16 took 4x longer on 2 threads than on 1 here); only the gradient steps' large
+        # matmuls get ``torch_threads``.
+        self.update_threads = cfg.torch_threads or 1
+        th.set_num_threads(1)
         seeds = derive_seeds(cfg.seed, cfg.seeding)
         discrete = ALGOS[cfg.algo.name].discrete
         self.task = make_task(cfg.env, discrete=discrete)
@@ -203,12 +207,12 @@ class Trainer:
         total_batches = budget.epochs * budget.cycles * budget.batches_per_cycle
         self.buffer = build_buffer(cfg.buffer, self.task, cfg.strategy.name, cfg.k, self.rng, total_batches)
         action_dim = int(self.task.action_space.n) if discrete else self.task.action_dim
-        exploration = Exploration(cfg.noise, action_dim, discrete, self.rng, n_envs=cfg.n_envs)
+        exploration = Exploration(cfg.noise, action_dim, discrete, self.rng, n_envs=cfg.envs)
         self.agent = build_agent(cfg.algo, self.task, self.buffer, exploration, seed=seeds.torch)
         np.random.seed(seeds.numpy % 2**32)  # SB3's noise processes draw from numpy's global RNG
-        train_seeds, eval_seeds = env_seeds(seeds.env, cfg.n_envs)
-        self.train_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, train_seeds)
-        self.eval_env = make_vector_env(self.task, cfg.n_envs, cfg.vector_env, eval_seeds)
+        train_seeds, eval_seeds = env_seeds(seeds.env, cfg.envs)
+        self.train_env = make_vector_env(self.task, cfg.envs, cfg.vector_env, train_seeds)
+        self.eval_env = make_vector_env(self.task, cfg.envs, cfg.vector_env, eval_seeds)
         self.epoch = 0  # epochs completed
         self.env_steps = 0
         self.wall_s = 0.0  # training time of earlier sessions of this run
@@ -226,7 +230,9 @@ class Trainer:
                 self.env_steps += episode.length
                 train_successes.append(episode.success)
             if budget.batches_per_cycle > 0:
+                th.set_num_threads(self.update_threads)
                 cycle_stats = self.agent.train(budget.batches_per_cycle, budget.update_batch_size)
+                th.set_num_threads(1)
                 check_finite(cycle_stats, self.epoch, cycle)
                 stats.append(cycle_stats)
                 self.agent.update_targets()

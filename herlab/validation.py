@@ -31,14 +31,15 @@ def validate(cfg: Config) -> None:
     require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
     require(cfg.torch_threads is None or cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads,
             "an integer >= 1 or null")
-    require(cfg.n_envs >= 1, "n_envs", cfg.n_envs, "an integer >= 1")
+    require(cfg.n_envs is None or cfg.n_envs >= 1, "n_envs", cfg.n_envs,
+            "an integer >= 1, or null for one env per episode of a cycle")
     require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
     budget = cfg.budget
     for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes", "workers"):
         require(getattr(budget, key) >= 1, f"budget.{key}", getattr(budget, key), "an integer >= 1")
     require(budget.batches_per_cycle >= 0, "budget.batches_per_cycle", budget.batches_per_cycle, "an integer >= 0")
     require(
-        budget.cycle_episodes % cfg.n_envs == 0,
+        cfg.n_envs is None or budget.cycle_episodes % cfg.n_envs == 0,
         "n_envs",
         cfg.n_envs,
         f"a divisor of budget.workers x budget.episodes_per_cycle={budget.cycle_episodes} (a cycle collects whole "

@@ -1,4 +1,5 @@
-"""Launchers beyond one process: joblib (torch threads = cores / jobs) and submitit (through submitit_local)."""
+"""Launchers: the basic one (a run alone gets all cores for its updates), joblib (torch threads = cores / jobs) and
+submitit (through submitit_local, 1 thread a job)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ import pytest
 
 from conftest import run_cli
 
+CORES = len(os.sched_getaffinity(0))
+
 
 @pytest.mark.parametrize("n_jobs", [1, 2])
 def test_joblib_shares_the_cores_among_jobs(tmp_path, n_jobs):
@@ -18,14 +21,17 @@ def test_joblib_shares_the_cores_among_jobs(tmp_path, n_jobs):
     assert result.returncode == 0, result.stderr[-3000:]
     infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
     assert len(infos) == 2 and all(i["status"] == "completed" for i in infos)
-    assert {i["torch_threads"] for i in infos} == {max(1, (os.cpu_count() or 1) // n_jobs)}
+    assert {i["torch_threads"] for i in infos} == {max(1, CORES // n_jobs)}
 
 
-def test_basic_launcher_uses_one_thread_and_explicit_threads_win(tmp_path):
-    result = run_cli(["-m", "budget=tiny", "torch_threads=1,2", f"hydra.sweep.dir={tmp_path}/s"], cwd=tmp_path)
+def test_basic_launcher_gives_each_run_all_cores_and_explicit_threads_win(tmp_path):
+    result = run_cli(["-m", "budget=tiny", "torch_threads=null,1,3", f"hydra.sweep.dir={tmp_path}/s"], cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     threads = sorted(json.loads(p.read_text())["torch_threads"] for p in (tmp_path / "s").rglob("run.json"))
-    assert threads == [1, 2]
+    assert threads == sorted([CORES, 1, 3])
+    single = run_cli(["budget=tiny", f"hydra.run.dir={tmp_path}/one"], cwd=tmp_path)
+    assert single.returncode == 0, single.stderr[-3000:]
+    assert json.loads((tmp_path / "one" / "run.json").read_text())["torch_threads"] == CORES
 
 
 def test_submitit_local(tmp_path):
@@ -35,3 +41,4 @@ def test_submitit_local(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
     assert len(infos) == 2 and all(i["status"] == "completed" for i in infos)
+    assert {i["torch_threads"] for i in infos} == {1}  # submitit may start every job at once

@@ -52,7 +52,7 @@ def test_fetch_episodes_are_continuous_per_env():
 def test_recorded_episodes_are_what_each_env_did(vector_env):
     """Replaying an episode's actions in a fresh env from the same seed gives back its states and goals: nothing is
     lost or overwritten between the vector env's arrays and the episode (they are reused from step to step)."""
-    trainer = trainer_for(["env=fetch_reach"])
+    trainer = trainer_for(["env=fetch_reach", "n_envs=2"])
     venv = make_vector_env(trainer.task, 2, vector_env, seeds=[7, 11])
     episodes = collect_episodes(venv, trainer.agent, trainer.task, 2, explore=True)
     venv.close()
@@ -121,3 +121,13 @@ def test_n_envs_must_divide_the_episodes_of_a_cycle():
 
     with pytest.raises(ConfigError, match="n_envs=3"):
         typed_cfg(["n_envs=3"])  # default budget: 2 episodes per cycle
+
+
+def test_n_envs_null_steps_every_episode_of_a_cycle_together():
+    trainer = trainer_for(BIT_FLIP + ["budget.workers=3"])  # 4 episodes per worker and cycle
+    assert trainer.cfg.n_envs is None
+    assert trainer.train_env.num_envs == trainer.eval_env.num_envs == 12
+    assert trainer.agent.exploration.noise is None  # dqn: epsilon-greedy over 12 envs at once
+    actions = trainer.agent.act(*[np.zeros((12, 4), np.float32)] * 2, explore=True)
+    assert actions.shape[0] == 12
+    trainer.close()
