@@ -213,6 +213,7 @@ class EnvConfig:
 
     name: str = MISSING
     id: str = MISSING  # gymnasium id, or "BitFlipping" for SB3's bit flipping env
+    fixed_goal: bool = False  # the same goal in every episode (seed 000's single-goal experiment)
 
 
 @dataclass
@@ -220,16 +221,19 @@ class FetchConfig(EnvConfig):
     """A gymnasium-robotics Fetch task; ``sparse`` must match the id (``...Dense-v4`` is the dense reward)."""
 
     sparse: bool = True  # rewards are -1 (goal not reached) / 0 (reached); false: minus the distance
+    # with fixed_goal: the goal of the env's first episode after reset(seed=fixed_goal_seed), i.e. one draw from the
+    # task's own goal distribution, the same for every run and seed of the config
+    fixed_goal_seed: int = 0
 
 
 @dataclass
 class BitFlipConfig(EnvConfig):
-    """Bit flipping (HER paper): n bits, one action flips one bit, reward 0 only when state == goal."""
+    """Bit flipping (HER paper): n bits, one action flips one bit, reward 0 only when state == goal. A new uniform
+    goal each episode; ``fixed_goal=true``: all ones every episode (SB3's env, the seed's "target g = 111")."""
 
     id: str = "BitFlipping"
     n_bits: int = 10
     max_steps: Optional[int] = None  # episode length (None: n_bits)
-    random_goal: bool = True  # a new uniform goal each episode (HER paper) instead of all ones
     continuous: Optional[bool] = None  # action space; None follows the algorithm
 
 

@@ -25,13 +25,36 @@ BIT_FLIPPING_ID = "BitFlipping"
 class RandomGoalBitFlippingEnv(BitFlippingEnv):
     """SB3's bit flipping env, with a uniform random goal drawn at every reset as in the HER paper (seed 000).
 
-    SB3's own env keeps the goal fixed at all ones; ``env.random_goal=false`` selects that behaviour.
+    SB3's own env keeps the goal fixed at all ones; ``env.fixed_goal=true`` selects that behaviour.
     """
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         obs, info = super().reset(seed=seed, options=options)
         self.desired_goal = self._obs_space.sample().astype(self.desired_goal.dtype)
         return self._get_obs(), info
+
+
+class FixedGoalWrapper(gym.Wrapper):
+    """A Fetch env whose every episode has the same goal: after each reset the goal the env drew is replaced by
+    ``goal`` (the observation, the reward and the rendered target all read ``unwrapped.goal``)."""
+
+    def __init__(self, env: gym.Env, goal: np.ndarray) -> None:
+        super().__init__(env)
+        self.goal = np.array(goal, dtype=np.float64)
+
+    def reset(self, **kwargs):
+        _, info = self.env.reset(**kwargs)
+        self.env.unwrapped.goal = self.goal.copy()
+        return self.env.unwrapped._get_obs(), info
+
+
+def fixed_fetch_goal(env_id: str, seed: int) -> np.ndarray:
+    """One draw from the task's goal distribution: the goal of a fresh env's first episode after reset(seed)."""
+    env = gym.make(env_id)
+    try:
+        return np.array(env.reset(seed=seed)[0]["desired_goal"], dtype=np.float64)
+    finally:
+        env.close()
 
 
 @dataclass
@@ -112,6 +135,7 @@ def check_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
         return
     require(isinstance(cfg, FetchConfig), "env", cfg.name, "an option of conf/env")
     require(cfg.id != BIT_FLIPPING_ID, "env.id", cfg.id, "a gymnasium id; bit flipping is env=bit_flip")
+    require(0 <= cfg.fixed_goal_seed < 2**32, "env.fixed_goal_seed", cfg.fixed_goal_seed, "an integer in [0, 2^32)")
     _register_robotics()
     try:
         spec = gym.spec(cfg.id)
@@ -141,7 +165,7 @@ def make_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
 
 def _bit_flipping_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
     max_steps = cfg.max_steps if cfg.max_steps is not None else cfg.n_bits
-    env_class = RandomGoalBitFlippingEnv if cfg.random_goal else BitFlippingEnv
+    env_class = BitFlippingEnv if cfg.fixed_goal else RandomGoalBitFlippingEnv
 
     def make() -> gym.Env:
         return env_class(n_bits=cfg.n_bits, continuous=not discrete, max_steps=max_steps)
@@ -186,8 +210,18 @@ def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
         # Fetch's compute_reward is vectorized over a leading batch axis and ignores info.
         return np.asarray(unwrapped.compute_reward(achieved_goal, desired_goal, None), dtype=np.float32)
 
+    if cfg.fixed_goal:
+        goal = fixed_fetch_goal(cfg.id, cfg.fixed_goal_seed)
+
+        def make() -> gym.Env:
+            return FixedGoalWrapper(gym.make(cfg.id), goal)
+    else:
+
+        def make() -> gym.Env:
+            return gym.make(cfg.id)
+
     return GoalTask(
-        make=lambda: gym.make(cfg.id),
+        make=make,
         obs_dim=int(space["observation"].shape[0]),
         goal_dim=int(space["desired_goal"].shape[0]),
         action_space=probe.action_space,

@@ -58,9 +58,42 @@ def test_bit_flipping(discrete):
 
 
 def test_bit_flipping_fixed_goal_is_sb3s_env():
-    task = make_task(typed_cfg(["env=bit_flip", "env.random_goal=false"]).env, discrete=False)
+    task = make_task(typed_cfg(["env=bit_flip", "env.fixed_goal=true"]).env, discrete=False)
     env = task.make()
     assert all((env.reset(seed=s)[0]["desired_goal"] == 1).all() for s in range(5))
+
+
+@pytest.mark.parametrize("option", ["fetch_reach", "fetch_push"])
+def test_fetch_fixed_goal_is_one_draw_of_the_tasks_goal_distribution(option):
+    task = make_task(typed_cfg([f"env={option}", "env.fixed_goal=true"]).env, discrete=False)
+    env, other = task.make(), task.make()
+    goals = [env.reset(seed=s)[0]["desired_goal"] for s in range(6)] + [other.reset(seed=99)[0]["desired_goal"]]
+    np.testing.assert_array_equal(goals, [goals[0]] * len(goals))
+    free = make_task(typed_cfg([f"env={option}"]).env, discrete=False).make()
+    np.testing.assert_array_equal(goals[0], free.reset(seed=0)[0]["desired_goal"])  # fixed_goal_seed=0's draw
+    reseeded = make_task(typed_cfg([f"env={option}", "env.fixed_goal=true", "env.fixed_goal_seed=1"]).env,
+                         discrete=False).make()
+    assert not np.allclose(reseeded.reset(seed=0)[0]["desired_goal"], goals[0])
+    # the env's reward and success read the fixed goal too: reaching it counts as success
+    obs, _, _, _, info = env.step(np.zeros(4, np.float32))
+    assert info["is_success"] == float(np.linalg.norm(obs["achieved_goal"] - goals[0]) < 0.05)
+    assert env.unwrapped.compute_reward(goals[0], obs["desired_goal"], None) == 0.0
+
+
+@pytest.mark.parametrize("env", ["fetch_reach", "bit_flip"])
+def test_fixed_goal_holds_in_every_collected_episode(env):
+    from herlab.trainer import Trainer, collect_episodes
+
+    algo = ["algo=dqn", "env.n_bits=8"] if env == "bit_flip" else []
+    trainer = Trainer(typed_cfg([f"env={env}", *algo, "env.fixed_goal=true", "budget=tiny",
+                                 "budget.episodes_per_cycle=2", "progress=false"]))
+    episodes = collect_episodes(trainer.train_env, trainer.agent, trainer.task, 6, explore=True)
+    episodes += collect_episodes(trainer.eval_env, trainer.agent, trainer.task, 4, explore=False)
+    goals = np.concatenate([e.desired_goal for e in episodes])
+    assert (goals == goals[0]).all()
+    if env == "bit_flip":
+        assert len({tuple(e.achieved_goal[0]) for e in episodes}) > 1  # the start states still vary
+    trainer.close()
 
 
 def test_unknown_env_id_is_refused():

@@ -14,7 +14,7 @@ from conftest import CONF, REPO, run_cli
 
 PRESETS = sorted(p.stem for p in (REPO / "sweeps").glob("*.yaml"))
 EXPECTED = {"her_vs_ddpg", "strategies", "k", "per_vs_her", "hgr", "bitflip", "shaped", "noise_algo", "ci_tiny",
-            "ci_tiny_uniform"}
+            "ci_tiny_uniform", "single_goal"}
 
 
 def sweep_params(name: str, overrides=()) -> dict:
@@ -41,6 +41,12 @@ def test_preset_composes_as_a_multirun(name):
     params, cfg = sweep_params(name)
     assert cfg.hydra.mode.name == "MULTIRUN" and params
     assert "seed" in params or name == "ci_tiny"
+
+
+def test_single_goal_preset_fixes_the_goal():
+    params, cfg = sweep_params("single_goal")
+    assert cfg.env.name == "bit_flip" and cfg.env.fixed_goal is True and cfg.algo.name == "dqn"
+    assert params["env.n_bits"] == "10,20,30" and params["buffer"] == "uniform,her"
 
 
 def test_command_line_overrides_beat_the_preset():

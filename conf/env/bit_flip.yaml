@@ -8,5 +8,5 @@ name: bit_flip
 id: BitFlipping
 n_bits: 10
 max_steps: null
-random_goal: true
+fixed_goal: false  # true: all ones in every episode (SB3's own env)
 continuous: null

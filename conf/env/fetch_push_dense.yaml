@@ -6,3 +6,5 @@ defaults:
 name: fetch_push_dense
 id: FetchPushDense-v4
 sparse: false
+fixed_goal: false  # true: one goal for every episode, drawn by reset(seed=fixed_goal_seed)
+fixed_goal_seed: 0
