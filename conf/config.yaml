@@ -8,6 +8,7 @@ defaults:
   - strategy: future
   - env: fetch_reach
   - budget: default
+  - logger: none
   # a sweep preset's per-task settings, conf/preset_task/<preset>.yaml (hgr, her_vs_ddpg, strategies, k, shaped,
   # per_vs_her, noise_algo); nothing without one
   - optional preset_task@_global_: ${oc.select:sweep,none}

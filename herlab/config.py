@@ -21,6 +21,7 @@ from typing import Any, Dict, List, Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
+from omegaconf import errors as omegaconf_errors
 
 
 class ConfigError(ValueError):
@@ -166,6 +167,16 @@ class StrategyConfig:
     name: str = MISSING  # final | future | episode | random
 
 
+# -- logger -------------------------------------------------------------------------------------------------------
+
+
+@dataclass
+class LoggerConfig:
+    """Where a run's numbers go besides metrics.csv, which stays the record analysis reads."""
+
+    name: str = "none"  # none | tensorboard
+
+
 # -- noise --------------------------------------------------------------------------------------------------------
 
 
@@ -291,6 +302,7 @@ class Config:
     noise: Any = MISSING
     env: Any = MISSING
     budget: BudgetConfig = MISSING
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
     k: int = DEFAULT_K  # relabeled goals per real one: relabel probability 1 - 1/(1+k)
     seed: int = 0  # in [0, 2^32)
     seeding: Seeding = Seeding.shared
@@ -312,7 +324,13 @@ class Config:
 
 # Top-level keys that change how a run is shown, scheduled or stored, never its results: left out of the run's
 # config hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs).
-NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart")
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart", "logger")
+
+
+# Keys added to a schema after runs were made with it, each with the value at which a run behaves as runs made before
+# the key existed. At that value the key is left out of the run hashes (herlab.run_folder), so the folders of earlier
+# runs still continue, extend or skip under the code that added it. (group, key) -> neutral value.
+ADDED_KEYS = {("env", "fixed_goal"): False, ("env", "fixed_goal_seed"): 0}
 
 
 # The schema of every option of every group with more than one schema: conf/<group>/<option>.yaml names
@@ -348,6 +366,29 @@ def to_config(cfg) -> Config:
         return cfg
     _check_known_keys(cfg, Config, "")
     return OmegaConf.to_object(cfg)
+
+
+def from_saved(saved: dict) -> Config:
+    """The typed :class:`Config` of a run folder's ``config.yaml`` (as :class:`~herlab.run_folder.RunFolder` saved
+    it): each group's node gets the schema of its option back, so the config is exactly the run's, whatever
+    conf/ says today. Raises :class:`ConfigError` for a file that is not such a config."""
+    try:
+        groups = {}
+        for group, options in SCHEMAS.items():
+            node = saved[group]
+            if group == "env":
+                option = "bit_flip" if node.get("id") == "BitFlipping" else "fetch"
+                if "random_goal" in node:  # bit flipping runs saved before env.fixed_goal replaced it
+                    node = {**node, "fixed_goal": not node["random_goal"]}
+                    del node["random_goal"]
+            else:
+                option = node["name"]
+            groups[group] = OmegaConf.merge(OmegaConf.structured(options[option]), node)
+        rest = {key: value for key, value in saved.items() if key not in SCHEMAS}
+        merged = OmegaConf.merge(OmegaConf.structured(Config), rest, groups)
+        return OmegaConf.to_object(merged)
+    except (KeyError, TypeError, AttributeError, ValueError, omegaconf_errors.OmegaConfBaseException) as err:
+        raise ConfigError(f"not a herlab run config: {err}") from None
 
 
 def _check_known_keys(node, schema: type, prefix: str) -> None:

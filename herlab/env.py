@@ -11,7 +11,7 @@ import contextlib
 import io
 
 from dataclasses import dataclass
-from typing import Callable, Tuple
+from typing import Callable, Optional, Tuple
 
 import gymnasium as gym
 import numpy as np
@@ -61,7 +61,7 @@ def fixed_fetch_goal(env_id: str, seed: int) -> np.ndarray:
 class GoalTask:
     """A goal-conditioned task as herlab's buffers and trainer see it.
 
-    :param make: builds a fresh env
+    :param make: builds a fresh env; ``make(render_mode="rgb_array")`` one whose ``render()`` returns frames
     :param obs_dim: size of ``observation``
     :param goal_dim: size of ``achieved_goal`` / ``desired_goal``
     :param action_space: the env's action space (Box for ddpg/td3, Discrete for dqn)
@@ -71,7 +71,7 @@ class GoalTask:
     :param reward_range: (lowest, highest) reward of one step, from which the TD target's clip range follows
     """
 
-    make: Callable[[], gym.Env]
+    make: Callable[..., gym.Env]
     obs_dim: int
     goal_dim: int
     action_space: gym.spaces.Space
@@ -167,8 +167,10 @@ def _bit_flipping_task(cfg: EnvConfig, discrete: bool) -> GoalTask:
     max_steps = cfg.max_steps if cfg.max_steps is not None else cfg.n_bits
     env_class = BitFlippingEnv if cfg.fixed_goal else RandomGoalBitFlippingEnv
 
-    def make() -> gym.Env:
-        return env_class(n_bits=cfg.n_bits, continuous=not discrete, max_steps=max_steps)
+    def make(render_mode: Optional[str] = None, **render_size) -> gym.Env:
+        # SB3's rgb_array render is the state vector (render_size does not apply); herlab.play draws frames from it
+        return env_class(n_bits=cfg.n_bits, continuous=not discrete, max_steps=max_steps,
+                         render_mode=render_mode or "human")
 
     probe = make()
 
@@ -213,12 +215,12 @@ def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
     if cfg.fixed_goal:
         goal = fixed_fetch_goal(cfg.id, cfg.fixed_goal_seed)
 
-        def make() -> gym.Env:
-            return FixedGoalWrapper(gym.make(cfg.id), goal)
+        def make(render_mode: Optional[str] = None, **render_size) -> gym.Env:
+            return FixedGoalWrapper(gym.make(cfg.id, render_mode=render_mode, **render_size), goal)
     else:
 
-        def make() -> gym.Env:
-            return gym.make(cfg.id)
+        def make(render_mode: Optional[str] = None, **render_size) -> gym.Env:
+            return gym.make(cfg.id, render_mode=render_mode, **render_size)
 
     return GoalTask(
         make=make,

@@ -26,7 +26,7 @@ from typing import Iterator, Optional
 
 from omegaconf import OmegaConf
 
-from herlab.config import NON_RESULT_KEYS
+from herlab.config import ADDED_KEYS, NON_RESULT_KEYS
 
 METRICS_COLUMNS = (
     "epoch",
@@ -69,15 +69,26 @@ def _digest(values: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _result_values(cfg) -> dict:
+    """The config's values that can change a run's results: all but :data:`NON_RESULT_KEYS`, and the
+    :data:`ADDED_KEYS` that are at the value that behaves as before they existed."""
+    values = {k: v for k, v in dataclasses.asdict(cfg).items() if k not in NON_RESULT_KEYS}
+    for (group, key), neutral in ADDED_KEYS.items():
+        node = values.get(group)
+        if isinstance(node, dict) and key in node and node[key] == neutral:
+            values[group] = {k: v for k, v in node.items() if k != key}
+    return values
+
+
 def config_hash(cfg) -> str:
     """A digest of everything in the config that can change a run's results."""
-    return _digest({k: v for k, v in dataclasses.asdict(cfg).items() if k not in NON_RESULT_KEYS})
+    return _digest(_result_values(cfg))
 
 
 def identity_hash(cfg) -> str:
     """:func:`config_hash` without ``budget.epochs``: two configs with the same identity are the same run trained
     for more or fewer epochs, so a finished run can be continued to more epochs in its own folder."""
-    values = {k: v for k, v in dataclasses.asdict(cfg).items() if k not in NON_RESULT_KEYS}
+    values = _result_values(cfg)
     values["budget"] = {k: v for k, v in values["budget"].items() if k != "epochs"}
     return _digest(values)
 

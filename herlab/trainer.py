@@ -42,6 +42,7 @@ from herlab.buffer import build_buffer
 from herlab.replay import Episode
 from herlab.config import Config, Seeding
 from herlab.env import GoalTask, make_task
+from herlab.logger import RunLogger, build_logger
 from herlab.noise import Exploration
 from herlab.per import AnnealedExponent
 from herlab.run_folder import (
@@ -189,6 +190,21 @@ class RunResult:
     skipped: bool = False  # completed before, with the same config
 
 
+def build_learner(cfg: Config, seeds: Seeds):
+    """The task, the run's numpy generator, the replay buffer and the agent of a validated config: what a
+    :class:`Trainer` trains and what ``herlab.play`` loads a checkpoint into."""
+    discrete = ALGOS[cfg.algo.name].discrete
+    task = make_task(cfg.env, discrete=discrete)
+    rng = np.random.default_rng(seeds.numpy)
+    budget = cfg.budget
+    total_batches = budget.epochs * budget.cycles * budget.batches_per_cycle
+    buffer = build_buffer(cfg.buffer, task, cfg.strategy.name, cfg.k, rng, total_batches)
+    action_dim = int(task.action_space.n) if discrete else task.action_dim
+    exploration = Exploration(cfg.noise, action_dim, discrete, rng, n_envs=cfg.envs)
+    agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch)
+    return task, rng, buffer, agent
+
+
 class Trainer:
     """One run's learner, buffer, envs and counters, built from a validated config."""
 
@@ -200,15 +216,7 @@ class Trainer:
         self.update_threads = cfg.torch_threads or 1
         th.set_num_threads(1)
         seeds = derive_seeds(cfg.seed, cfg.seeding)
-        discrete = ALGOS[cfg.algo.name].discrete
-        self.task = make_task(cfg.env, discrete=discrete)
-        self.rng = np.random.default_rng(seeds.numpy)
-        budget = cfg.budget
-        total_batches = budget.epochs * budget.cycles * budget.batches_per_cycle
-        self.buffer = build_buffer(cfg.buffer, self.task, cfg.strategy.name, cfg.k, self.rng, total_batches)
-        action_dim = int(self.task.action_space.n) if discrete else self.task.action_dim
-        exploration = Exploration(cfg.noise, action_dim, discrete, self.rng, n_envs=cfg.envs)
-        self.agent = build_agent(cfg.algo, self.task, self.buffer, exploration, seed=seeds.torch)
+        self.task, self.rng, self.buffer, self.agent = build_learner(cfg, seeds)
         np.random.seed(seeds.numpy % 2**32)  # SB3's noise processes draw from numpy's global RNG
         train_seeds, eval_seeds = env_seeds(seeds.env, cfg.envs)
         self.train_env = make_vector_env(self.task, cfg.envs, cfg.vector_env, train_seeds)
@@ -217,8 +225,8 @@ class Trainer:
         self.env_steps = 0
         self.wall_s = 0.0  # training time of earlier sessions of this run
 
-    def run_epoch(self, bar: Optional[tqdm] = None) -> dict:
-        """Train one epoch, evaluate, and return its metrics row."""
+    def run_epoch(self, bar: Optional[tqdm] = None, logger: Optional[RunLogger] = None) -> dict:
+        """Train one epoch, evaluate, and return its metrics row; ``logger`` hears of every cycle's losses."""
         budget = self.cfg.budget
         start = time.perf_counter()
         train_successes: List[bool] = []
@@ -235,6 +243,8 @@ class Trainer:
                 th.set_num_threads(1)
                 check_finite(cycle_stats, self.epoch, cycle)
                 stats.append(cycle_stats)
+                if logger is not None:
+                    logger.cycle(self.env_steps, cycle_stats.critic_loss, cycle_stats.actor_loss, cycle_stats.q_mean)
                 self.agent.update_targets()
             if bar is not None:
                 bar.update(1)
@@ -387,7 +397,13 @@ def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
         else:
             folder.start(cfg, digest, identity)
         folder.write_config(dict_config if dict_config is not None else cfg)
-        result = _fit(trainer, folder, checkpoint_path, digest, identity)
+        logger = build_logger(cfg.logger, folder.path, folder.read_config())
+        final_success_rate = None  # stays None for a session that ends in an error
+        try:
+            result = _fit(trainer, folder, checkpoint_path, digest, identity, logger)
+            final_success_rate = result.final_success_rate
+        finally:
+            logger.close(final_success_rate)
     except RunFolderError as err:  # found in what an earlier session left, before this one wrote anything
         _fail_unless_completed(folder, info or {}, err)
         raise
@@ -444,7 +460,8 @@ def _check_new_epochs(cfg: Config, folder: RunFolder, info: dict, checkpoint_pat
         )
 
 
-def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str, identity: str) -> RunResult:
+def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str, identity: str,
+         logger: RunLogger) -> RunResult:
     cfg = trainer.cfg
     budget = cfg.budget
     bar = tqdm(
@@ -455,13 +472,18 @@ def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str
         unit="cycle",
     )
     success_rate = float("nan")
+    steps, wall = trainer.env_steps, trainer.wall_s
     while trainer.epoch < budget.epochs:
-        row = trainer.run_epoch(bar)
+        row = trainer.run_epoch(bar, logger)
         success_rate = row["success_rate"]
         folder.append_metrics(**row)
+        logger.epoch(row)
         if cfg.checkpoint:
             trainer.save_checkpoint(checkpoint_path, digest, identity)
-        bar.set_postfix(success=f"{success_rate:.2f}")
+        # the last epoch's test success and its env steps per second (its collection, updates and tests)
+        rate = (row["env_steps"] - steps) / max(row["wall_s"] - wall, 1e-9)
+        steps, wall = row["env_steps"], row["wall_s"]
+        bar.set_postfix(success=f"{success_rate:.2f}", env_steps_per_s=f"{rate:.0f}")
     bar.close()
     if trainer.epoch > 0 and math.isnan(success_rate):
         success_rate = folder.last_success_rate()

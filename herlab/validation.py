@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 
-from herlab import algo, buffer, env, noise, strategy
+from herlab import algo, buffer, env, logger, noise, strategy
 from herlab.config import Config, ConfigError, require
 
 SEED_LIMIT = 2**32  # numpy's and gymnasium's seeds are 32-bit
@@ -48,6 +48,7 @@ def validate(cfg: Config) -> None:
 
     spec = algo.check_algo_config(cfg.algo)
     strategy.check_strategy_config(cfg.strategy)
+    logger.check_logger_config(cfg.logger)
     noise.check_noise_config(cfg.noise, discrete=spec.discrete)
     buffer.check_buffer_config(cfg.buffer, k=cfg.k, strategy=cfg.strategy.name)
     task = env.make_task(cfg.env, discrete=spec.discrete)  # checks the env config first

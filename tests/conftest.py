@@ -17,7 +17,7 @@ from herlab.validation import validate
 
 REPO = Path(__file__).resolve().parent.parent
 CONF = REPO / "conf"
-GROUPS = ("algo", "buffer", "strategy", "noise", "env", "budget")
+GROUPS = ("algo", "buffer", "strategy", "noise", "env", "budget", "logger")
 
 register()
 

@@ -1,0 +1,2 @@
+# metrics.csv only (every run writes it, whatever the logger)
+name: none
