@@ -18,6 +18,7 @@ k: 4
 seed: 0
 seeding: shared
 torch_threads: null  # null: all cores when one run trains at a time, cores / jobs with hydra/launcher=joblib
+device: auto  # auto: CUDA when torch sees a GPU, else cpu; or cpu, cuda, cuda:N
 checkpoint: true
 n_envs: null  # null: one env per episode of a cycle (budget.workers x budget.episodes_per_cycle)
 vector_env: sync

@@ -73,6 +73,9 @@ def main(cfg: DictConfig) -> float:
     from herlab.trainer import train
 
     resolve_torch_threads(config)
+    from herlab.algo import resolve_device
+
+    config.device = str(resolve_device(config.device))  # run.json says where the run trained
     hydra_cfg = HydraConfig.get()
     run_dir = Path(hydra_cfg.runtime.output_dir)
     try:

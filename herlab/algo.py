@@ -19,6 +19,7 @@ the updates (uniform, her) has its whole cycle of batches drawn first and their 
 from __future__ import annotations
 
 import contextlib
+import copy
 from dataclasses import dataclass, fields
 from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 
@@ -35,6 +36,28 @@ from herlab.replay import Episode, GoalBatch, ReplayBuffer
 from herlab.config import ActorCriticConfig, AlgoConfig, DDPGConfig, DQNConfig, TD3Config, require, require_finite
 from herlab.env import GoalTask
 from herlab.noise import Exploration
+
+
+CPU = th.device("cpu")
+DEVICES = ("auto", "cpu", "cuda")
+
+
+def resolve_device(name: str) -> th.device:
+    """``auto``: CUDA when torch sees a GPU, else the CPU; ``cpu``; ``cuda`` or ``cuda:N``."""
+    if name == "auto":
+        return th.device("cuda") if th.cuda.is_available() else CPU
+    return th.device(name)
+
+
+def check_device(name: str) -> None:
+    """Refuse a device this machine cannot train on, before any work starts."""
+    require(name in DEVICES or (name.startswith("cuda:") and name[5:].isdigit()), "device", name,
+            "auto, cpu, cuda or cuda:N")
+    if name.startswith("cuda"):
+        require(th.cuda.is_available(), "device", name, "auto or cpu: torch sees no CUDA device on this machine")
+        index = int(name[5:]) if ":" in name else 0
+        require(index < th.cuda.device_count(), "device", name,
+                f"a GPU index below {th.cuda.device_count()}, the GPUs torch sees")
 
 
 class Normalizer:
@@ -121,14 +144,16 @@ class LearnerBatch:
         return LearnerBatch(*(getattr(self, f.name)[index] for f in fields(self)))
 
 
-def to_tensors(batches: Sequence[GoalBatch], normalize: ObsGoalNormalizer) -> LearnerBatch:
+def to_tensors(batches: Sequence[GoalBatch], normalize: ObsGoalNormalizer, device: th.device = CPU) -> LearnerBatch:
+    """The batches' rows as the learner's tensors, on ``device`` (sampling and normalizing stay in numpy)."""
     field = lambda name: np.concatenate([getattr(b, name) for b in batches])  # noqa: E731
-    column = lambda name: th.from_numpy(field(name).astype(np.float32)).reshape(-1, 1)  # noqa: E731
+    tensor = lambda array: th.from_numpy(array).to(device, non_blocking=True)  # noqa: E731
+    column = lambda name: tensor(field(name).astype(np.float32)).reshape(-1, 1)  # noqa: E731
     goal = field("goal")
     return LearnerBatch(
-        observation=th.from_numpy(normalize(field("observation"), goal)),
-        next_observation=th.from_numpy(normalize(field("next_observation"), goal)),
-        action=th.from_numpy(field("action")),
+        observation=tensor(normalize(field("observation"), goal)),
+        next_observation=tensor(normalize(field("next_observation"), goal)),
+        action=tensor(field("action")),
         reward=column("reward"),
         done=column("done"),
         weight=column("weight"),
@@ -176,11 +201,11 @@ class NumpyMLP:
         return h
 
 
-def matmul_precision(precision: str):
+def matmul_precision(precision: str, device: th.device = CPU):
     """``float32``: plain fp32. ``bfloat16``: autocast the networks' matmuls to bfloat16 (weights, optimizer state
     and losses stay fp32); on CPUs with AMX this makes the matmuls several times faster."""
     if precision == "bfloat16":
-        return th.autocast("cpu", dtype=th.bfloat16)
+        return th.autocast(device.type, dtype=th.bfloat16)
     return contextlib.nullcontext()
 
 
@@ -262,7 +287,7 @@ class ReplayTargets:
         per_pass = 1 if self.replay_buffer.prioritized else max(1, TARGET_PASS_ROWS // batch_size)
         for first in range(0, n, per_pass):
             batches = [self.replay_buffer.sample(batch_size) for _ in range(min(per_pass, n - first))]
-            data = to_tensors(batches, self.normalizer)
+            data = to_tensors(batches, self.normalizer, self.device)
             target_q = self.td_target(data)
             for j, batch in enumerate(batches):
                 rows = slice(j * batch_size, (j + 1) * batch_size)
@@ -286,7 +311,7 @@ class GoalConditionedTrain(ReplayTargets):
         return [q_network(state_action).float() for q_network in q_networks]
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
-        with th.no_grad(), matmul_precision(self.precision):
+        with th.no_grad(), matmul_precision(self.precision, self.device):
             next_action = self.actor_target.mu(data.next_observation).float()
             if self.target_policy_noise > 0:  # TD3's target policy smoothing
                 smoothing = th.randn_like(next_action) * self.target_policy_noise
@@ -304,7 +329,7 @@ class GoalConditionedTrain(ReplayTargets):
         critic_losses, actor_losses, q_means = [], [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            with matmul_precision(self.precision):
+            with matmul_precision(self.precision, self.device):
                 current_q = self.q_values(self.critic.q_networks, data.observation, data.action)
             td_errors = [q - target_q for q in current_q]
             # IS-weighted squared TD error, summed over the critics (without prioritization every weight is 1).
@@ -318,7 +343,7 @@ class GoalConditionedTrain(ReplayTargets):
             adam_step(self.critic.optimizer)
             if prioritized:  # they get the mean |delta| over the critics
                 abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
-                self.replay_buffer.update_priorities(batch, abs_td.detach().numpy())
+                self.replay_buffer.update_priorities(batch, abs_td.detach().cpu().numpy())
             critic_losses.append(critic_loss.detach())
             q_means.append(current_q[0].detach().mean())
 
@@ -327,7 +352,7 @@ class GoalConditionedTrain(ReplayTargets):
                 # them spares the weight-gradient matmuls of that backward pass.
                 for weight in critic_weights:
                     weight.requires_grad_(False)
-                with matmul_precision(self.precision):
+                with matmul_precision(self.precision, self.device):
                     policy_action = self.actor.mu(data.observation).float()
                     # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
                     (q1,) = self.q_values(self.critic.q_networks[:1], data.observation, policy_action)  # Q_1 only
@@ -365,7 +390,7 @@ class HerlabDQN(ReplayTargets, DQN):
     """SB3's DQN with herlab's goal-conditioned ``train()`` (used for bit flipping)."""
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
-        with th.no_grad(), matmul_precision(self.precision):
+        with th.no_grad(), matmul_precision(self.precision, self.device):
             next_q = self.q_net_target.q_net(data.next_observation).float().max(dim=1, keepdim=True).values
             return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
 
@@ -375,7 +400,7 @@ class HerlabDQN(ReplayTargets, DQN):
         losses, q_means = [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            with matmul_precision(self.precision):  # SB3's Q-network without its Flatten feature extractor
+            with matmul_precision(self.precision, self.device):  # SB3's Q-network without its Flatten feature extractor
                 current_q = self.q_net.q_net(data.observation).float().gather(1, data.action.long())
             delta = current_q - target_q
             squared = data.weight * delta.pow(2) if prioritized else delta.pow(2)
@@ -385,7 +410,7 @@ class HerlabDQN(ReplayTargets, DQN):
             th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
             adam_step(self.policy.optimizer)
             if prioritized:
-                self.replay_buffer.update_priorities(batch, delta.detach().abs().squeeze(1).numpy())
+                self.replay_buffer.update_priorities(batch, delta.detach().abs().squeeze(1).cpu().numpy())
             losses.append(loss.detach())
             q_means.append(current_q.detach().mean())
         return TrainStats(critic_loss=mean_of(losses), actor_loss=None, q_mean=mean_of(q_means))
@@ -496,7 +521,24 @@ class GoalAgent:
         self.normalizer = normalizer
         self.exploration = exploration
         self.task = task
+        self.acting_copy: Optional[th.nn.Sequential] = None
         self.policy = NumpyMLP(model.acting_network())
+        if model.device.type != "cpu":
+            self.use_acting_copy()
+
+    def use_acting_copy(self) -> None:
+        """Act through a CPU copy of the policy network, refreshed after every cycle's gradient steps and every
+        load, instead of through the trained network itself: how a learner on a GPU keeps acting's numpy path.
+        The policy changes only during updates, so acting from the copy acts as the trained network would."""
+        self.acting_copy = copy.deepcopy(self.model.acting_network()).to(CPU)
+        self.acting_copy.requires_grad_(False)
+        self.policy = NumpyMLP(self.acting_copy)
+
+    def refresh_acting_copy(self) -> None:
+        if self.acting_copy is not None:
+            with th.no_grad():  # in place: NumpyMLP's views of the copy's parameters stay valid
+                for mine, trained in zip(self.acting_copy.parameters(), self.model.acting_network().parameters()):
+                    mine.copy_(trained)
 
     def act(self, observation: np.ndarray, goal: np.ndarray, explore: bool) -> np.ndarray:
         """Env actions for a batch of states (one per env); with ``explore`` the behaviour policy's, else the
@@ -508,7 +550,9 @@ class GoalAgent:
         return action
 
     def train(self, n_batches: int, batch_size: int) -> TrainStats:
-        return self.model.train(gradient_steps=n_batches, batch_size=batch_size)
+        stats = self.model.train(gradient_steps=n_batches, batch_size=batch_size)
+        self.refresh_acting_copy()
+        return stats
 
     def update_targets(self) -> None:
         self.model.update_targets()
@@ -539,10 +583,13 @@ class GoalAgent:
         self.model._n_updates = state["n_updates"]
         self.normalizer.load_state_dict(state["normalizer"])
         self.exploration.noise = state["noise"]
+        self.refresh_acting_copy()
 
 
-def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, exploration: Exploration, seed: int) -> GoalAgent:
-    """Build the SB3 learner for ``task`` around ``buffer`` (herlab drives collection, so SB3 gets no env)."""
+def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, exploration: Exploration, seed: int,
+                device: str = "cpu") -> GoalAgent:
+    """Build the SB3 learner for ``task`` around ``buffer`` (herlab drives collection, so SB3 gets no env); its
+    networks, optimizers and batches on ``device`` (``auto``: CUDA when torch sees one)."""
     spec = ALGOS[cfg.name]
     model = spec.learner_class(
         "MlpPolicy",
@@ -554,7 +601,7 @@ def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, explorati
         # Adam's fused kernel updates all of a network's tensors in one call instead of a Python loop over them.
         policy_kwargs=dict(net_arch=list(cfg.net_arch), optimizer_kwargs=dict(fused=True)),
         seed=seed,
-        device="cpu",
+        device=resolve_device(device),
         _init_setup_model=False,
         **spec.kwargs(cfg),
     )

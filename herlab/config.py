@@ -307,6 +307,7 @@ class Config:
     seed: int = 0  # in [0, 2^32)
     seeding: Seeding = Seeding.shared
     torch_threads: Optional[int] = None  # None: all cores for one run at a time, cores / jobs under joblib
+    device: str = "auto"  # where networks, optimizers and batches live: auto (CUDA when torch sees one), cpu, cuda
     progress: bool = True  # tqdm progress bar
     checkpoint: bool = True  # write checkpoint.pt after every epoch, so a rerun continues an interrupted run
     restart: bool = False  # discard what the run folder holds (metrics, checkpoint) and train from scratch
@@ -324,7 +325,7 @@ class Config:
 
 # Top-level keys that change how a run is shown, scheduled or stored, never its results: left out of the run's
 # config hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs).
-NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart", "logger")
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart", "logger", "device")
 
 
 # Keys added to a schema after runs were made with it, each with the value at which a run behaves as runs made before

@@ -99,7 +99,7 @@ def load_run(run_dir: Path):
 
     try:
         # mmap: only the agent's tensors are read, not the replay buffer saved beside them
-        state = th.load(checkpoint_path, weights_only=False, mmap=True)
+        state = th.load(checkpoint_path, weights_only=False, mmap=True, map_location="cpu")
     except Exception as err:  # torch raises several types for a damaged file
         raise PlayError(f"{checkpoint_path} cannot be read ({type(err).__name__}: {err})") from None
     if not isinstance(state, dict) or "agent" not in state:

@@ -215,6 +215,7 @@ class RunFolder:
             "epochs_completed": 0,
             "seed": cfg.seed,
             "torch_threads": cfg.torch_threads,
+            "device": cfg.device,
             "config_hash": digest,
             "identity_hash": identity,
             "started": _now(),

@@ -201,7 +201,7 @@ def build_learner(cfg: Config, seeds: Seeds):
     buffer = build_buffer(cfg.buffer, task, cfg.strategy.name, cfg.k, rng, total_batches)
     action_dim = int(task.action_space.n) if discrete else task.action_dim
     exploration = Exploration(cfg.noise, action_dim, discrete, rng, n_envs=cfg.envs)
-    agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch)
+    agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch, device=cfg.device)
     return task, rng, buffer, agent
 
 
@@ -276,6 +276,8 @@ class Trainer:
             "rng": self.rng.bit_generator.state,
             "numpy_global_rng": np.random.get_state(),
             "torch_rng": th.get_rng_state(),
+            # TD3's target smoothing on a GPU draws from its generators
+            "cuda_rng": th.cuda.get_rng_state_all() if th.cuda.is_available() else None,
             "train_env_rng": list(self.train_env.call("rng_state")),
             "eval_env_rng": list(self.eval_env.call("rng_state")),
         }
@@ -287,6 +289,8 @@ class Trainer:
         self.rng.bit_generator.state = state["rng"]
         np.random.set_state(state["numpy_global_rng"])
         th.set_rng_state(state["torch_rng"])
+        if state.get("cuda_rng") is not None and th.cuda.is_available():
+            th.cuda.set_rng_state_all(state["cuda_rng"])
         self.train_env.call("set_rng_state", state["train_env_rng"])
         self.eval_env.call("set_rng_state", state["eval_env_rng"])
 
@@ -313,7 +317,8 @@ def load_checkpoint(path: Path, identity: str, digest: str) -> dict:
     checkpoint) or it belongs to another run: its identity hash (:func:`identity_hash`, the config without
     ``budget.epochs``) must be this run's, or, in a checkpoint older than identity hashes, its config hash."""
     try:
-        state = th.load(path, weights_only=False)
+        # onto the CPU first: a checkpoint of a GPU run loads anywhere, and load_state_dict moves it to the device
+        state = th.load(path, weights_only=False, map_location="cpu")
     except Exception as err:  # torch raises RuntimeError, UnpicklingError, EOFError ... for a damaged file
         raise RunFolderCorrupt(f"{path} is corrupt or truncated ({one_line(err)}); {RESTART_HINT}") from None
     if not isinstance(state, dict) or "epoch" not in state:

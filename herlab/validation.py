@@ -46,6 +46,7 @@ def validate(cfg: Config) -> None:
         "rounds)",
     )
 
+    algo.check_device(cfg.device)
     spec = algo.check_algo_config(cfg.algo)
     strategy.check_strategy_config(cfg.strategy)
     logger.check_logger_config(cfg.logger)

@@ -363,3 +363,60 @@ def test_normalizer_episode_rule_folds_in_the_raw_episode():
     normalizer.update(episode, buffer, buffer.add_episode(episode))
     assert normalizer.obs.stats.mean[0] == pytest.approx(25.0, abs=1e-3)  # s_0 .. s_50
     assert normalizer.goal.stats.mean[0] == pytest.approx((-100.0 * 50 + sum(range(1, 51))) / 100, abs=1e-3)
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "dqn"])
+def test_the_acting_copy_equals_the_trained_network_after_every_cycle(algo):
+    """The GPU path's acting copy, exercised on the CPU: after each cycle's gradient steps (and each load) the CPU
+    copy holds the trained policy network's parameters and acts exactly as that network does."""
+    from herlab.trainer import Trainer
+
+    env = ["env=bit_flip", "env.n_bits=6"] if algo == "dqn" else ["env=fetch_reach"]
+    trainer = Trainer(typed_cfg([f"algo={algo}", *env, "budget=tiny", "budget.cycles=3", "budget.batches_per_cycle=8",
+                                 "budget.batch_size=64", "progress=false"]))
+    agent = trainer.agent
+    agent.use_acting_copy()
+    trained = agent.model.acting_network()
+    assert agent.acting_copy is not trained
+    assert all(c.data_ptr() != t.data_ptr() for c, t in zip(agent.acting_copy.parameters(), trained.parameters()))
+    rng = np.random.default_rng(0)
+    states = rng.normal(size=(5, agent.task.obs_dim)).astype(np.float32)
+    goals = rng.normal(size=(5, agent.task.goal_dim)).astype(np.float32)
+    checked, before = [], [p.detach().clone() for p in agent.acting_copy.parameters()]
+    train = agent.train
+
+    def train_and_compare(n_batches, batch_size):
+        stats = train(n_batches, batch_size)
+        for copied, original in zip(agent.acting_copy.parameters(), trained.parameters()):
+            assert th.equal(copied, original.detach().cpu())
+        with th.no_grad():
+            expected = trained(th.from_numpy(agent.normalizer(states, goals))).numpy()
+        if agent.task.discrete:
+            expected = expected.argmax(axis=1)
+        np.testing.assert_allclose(agent.act(states, goals, explore=False), expected, rtol=1e-5, atol=1e-6)
+        checked.append(True)
+        return stats
+
+    agent.train = train_and_compare
+    for _ in range(2):
+        trainer.run_epoch()
+    assert len(checked) == 2 * 3  # every cycle of both epochs
+    assert any(not th.equal(b, a) for b, a in zip(before, agent.acting_copy.parameters()))  # it did follow training
+    state = agent.state_dict()
+    with th.no_grad():
+        for p in trained.parameters():
+            p.add_(1.0)  # the trained network moves on; a load must bring the copy back with it
+    agent.load_state_dict(state)
+    assert all(th.equal(c, t) for c, t in zip(agent.acting_copy.parameters(), trained.parameters()))
+    trainer.close()
+
+
+@pytest.mark.skipif(th.cuda.is_available(), reason="this machine has a GPU: device=cuda is allowed here")
+def test_a_device_this_machine_lacks_is_refused():
+    from herlab.config import ConfigError
+
+    with pytest.raises(ConfigError, match="device='cuda' is not allowed: .*no CUDA device"):
+        typed_cfg(["device=cuda"])
+    with pytest.raises(ConfigError, match="device='tpu' is not allowed: .*auto, cpu, cuda or cuda:N"):
+        typed_cfg(["device=tpu"])
+    assert herlab.algo.resolve_device(typed_cfg().device) == th.device("cpu")  # auto without a GPU
