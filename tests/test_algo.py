@@ -411,12 +411,15 @@ def test_the_acting_copy_equals_the_trained_network_after_every_cycle(algo):
     trainer.close()
 
 
-@pytest.mark.skipif(th.cuda.is_available(), reason="this machine has a GPU: device=cuda is allowed here")
-def test_a_device_this_machine_lacks_is_refused():
+def test_devices_are_checked_before_any_work():
     from herlab.config import ConfigError
 
-    with pytest.raises(ConfigError, match="device='cuda' is not allowed: .*no CUDA device"):
-        typed_cfg(["device=cuda"])
     with pytest.raises(ConfigError, match="device='tpu' is not allowed: .*auto, cpu, cuda or cuda:N"):
         typed_cfg(["device=tpu"])
-    assert herlab.algo.resolve_device(typed_cfg().device) == th.device("cpu")  # auto without a GPU
+    if th.cuda.is_available():  # a GPU machine: cuda is taken, and auto picks it
+        assert typed_cfg(["device=cuda"]).device == "cuda"
+        assert herlab.algo.resolve_device("auto").type == "cuda"
+    else:  # these machines: cuda is refused with the reason, and auto is the CPU
+        with pytest.raises(ConfigError, match="device='cuda' is not allowed: .*no CUDA device"):
+            typed_cfg(["device=cuda"])
+        assert herlab.algo.resolve_device(typed_cfg().device) == th.device("cpu")

@@ -19,7 +19,7 @@ from analysis.tables import results_table
 REPO = Path(__file__).resolve().parent.parent
 RESULTS = REPO / "results"
 PRESETS = sorted(p.parent.name for p in RESULTS.glob("*/runs"))
-ALLOWED_SUFFIXES = {".csv", ".yaml", ".json", ".png", ".pdf", ".md", ".tex"}
+ALLOWED_SUFFIXES = {".csv", ".yaml", ".json", ".png", ".pdf", ".md", ".tex", ".gif"}
 MAX_FILE_BYTES = 2 * 2**20
 
 
@@ -59,7 +59,7 @@ def test_results_stay_small_and_plain():
     files = [p for p in RESULTS.rglob("*") if p.is_file()]
     assert files
     for path in files:
-        assert path.suffix in ALLOWED_SUFFIXES, f"{path} is not CSV, YAML, JSON, PNG, PDF, Markdown or LaTeX"
+        assert path.suffix in ALLOWED_SUFFIXES, f"{path} is not CSV, YAML, JSON, PNG, PDF, GIF, Markdown or LaTeX"
         assert path.stat().st_size <= MAX_FILE_BYTES, f"{path} is over 2 MB"
         assert path.name not in ("checkpoint.pt", "run.lock")
     total_mb = sum(p.stat().st_size for p in files) / 2**20
