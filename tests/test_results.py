@@ -42,17 +42,21 @@ def test_results_table_regenerates_from_the_committed_runs(preset):
 
 @pytest.mark.parametrize("preset", PRESETS)
 def test_every_committed_run_is_in_the_report(preset):
-    """Every run folder is in runs.csv with its status: a failed or cut-short run is shown, never dropped."""
-    folders = {p.parent.name for p in (RESULTS / preset / "runs").rglob("run.json")}
+    """A completed run is in runs.csv; a failed or cut-short one is named in summary.md with its status (in runs.csv
+    too where it wrote rows): shown as such, never dropped."""
+    runs = RESULTS / preset / "runs"
     reported = pd.read_csv(RESULTS / preset / "report" / "runs.csv")
-    assert {Path(f).name for f in reported.folder} == folders
-    for name in folders:
-        info = json.loads(next((RESULTS / preset / "runs").rglob(f"{name}/run.json")).read_text())
-        statuses = set(reported.status[reported.folder.map(lambda f: Path(f).name) == name])
-        assert statuses == {info["status"]}
-        if info["status"] != "completed":
-            summary = (RESULTS / preset / "report" / "summary.md").read_text()
-            assert name in summary  # named among the runs left out
+    in_table = reported.folder.map(lambda f: Path(f).name)
+    summary_lines = (RESULTS / preset / "report" / "summary.md").read_text().splitlines()
+    infos = {p.parent.name: json.loads(p.read_text()) for p in runs.rglob("run.json")}
+    assert infos
+    for name, info in infos.items():
+        if info["status"] == "completed":
+            assert set(reported.status[in_table == name]) == {"completed"}, name
+        else:
+            named = [line for line in summary_lines if name in line]
+            assert named and info["status"] in named[0], f"{name} ({info['status']}) is not named in summary.md"
+    assert set(in_table) <= set(infos)  # and nothing is reported that is not committed
 
 
 def test_results_stay_small_and_plain():
