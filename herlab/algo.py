@@ -400,7 +400,8 @@ class HerlabDQN(ReplayTargets, DQN):
         losses, q_means = [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            with matmul_precision(self.precision, self.device):  # SB3's Q-network without its Flatten feature extractor
+            # SB3's Q-network without its Flatten feature extractor
+            with matmul_precision(self.precision, self.device):
                 current_q = self.q_net.q_net(data.observation).float().gather(1, data.action.long())
             delta = current_q - target_q
             squared = data.weight * delta.pow(2) if prioritized else delta.pow(2)

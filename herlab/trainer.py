@@ -211,8 +211,8 @@ class Trainer:
     def __init__(self, cfg: Config) -> None:
         self.cfg = cfg
         # Acting runs the actor on a handful of states per step, where extra threads cost more in wake-ups than
-        # they save (a batch of 16 took 4x longer on 2 threads than on 1 here); only the gradient steps' large
-        # matmuls get ``torch_threads``.
+        # they save (a batch of 16 took 3-4x longer on 2 threads than on 1 here, cores busy); only the gradient steps'
+        # large matmuls get ``torch_threads``.
         self.update_threads = cfg.torch_threads or 1
         th.set_num_threads(1)
         seeds = derive_seeds(cfg.seed, cfg.seeding)

@@ -69,4 +69,5 @@ def test_results_stay_small_and_plain():
     total_mb = sum(p.stat().st_size for p in files) / 2**20
     stated = re.search(r"total size[^0-9]*([0-9.]+) MB", (RESULTS / "STATUS.md").read_text(), re.IGNORECASE)
     assert stated, "results/STATUS.md states no total size"
-    assert abs(float(stated.group(1)) - total_mb) < 0.5, f"STATUS.md says {stated.group(1)} MB, results/ is {total_mb:.1f}"
+    says = float(stated.group(1))
+    assert abs(says - total_mb) < 0.5, f"STATUS.md says {says} MB, results/ is {total_mb:.1f} MB"
