@@ -23,6 +23,7 @@ checkpoint: true
 n_envs: null  # null: one env per episode of a cycle (budget.workers x budget.episodes_per_cycle)
 vector_env: sync
 progress: true
+objective_epochs: 1  # what a run returns to an optimizing sweeper: mean test success of its last N epochs
 
 hydra:
   callbacks:

@@ -27,6 +27,7 @@ from omegaconf import DictConfig
 from herlab.callbacks import record_refusal
 from herlab.config import Config, ConfigError, register, to_config
 from herlab.run_folder import RunFolderError
+from herlab.search import objective
 from herlab.validation import validate
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"
@@ -99,7 +100,7 @@ def main(cfg: DictConfig) -> float:
         print(f"already completed with this config, skipped: {run_dir}")
     print(f"final success rate: {result.final_success_rate:.3f}")
     print(f"run folder: {run_dir}")
-    return result.final_success_rate
+    return objective(run_dir, config.objective_epochs)  # what an optimizing sweeper maximizes (herlab.search)
 
 
 if __name__ == "__main__":

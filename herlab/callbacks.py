@@ -24,6 +24,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 from omegaconf.errors import OmegaConfBaseException
 
 from herlab.config import ConfigError, to_config
+from herlab.search import prepare_storage, search_bound_jobs
 from herlab.validation import validate
 
 BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
@@ -83,16 +84,22 @@ class SweepSummary(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         # A refusal note left by an earlier sweep in this folder is not this sweep's.
         (Path(config.hydra.sweep.dir) / REFUSED).unlink(missing_ok=True)
+        prepare_storage(config)
         jobs = sweep_jobs(config)
-        if jobs is None:
-            return  # another sweeper (optuna, ...): its jobs are only known as it runs; each is validated then
+        search = jobs is None
+        if search:
+            # an optuna search: its trials are only known as it runs, so the bounds of its search space are checked
+            jobs = search_bound_jobs(config)
+            if jobs is None:
+                return  # another sweeper: each job is validated as it starts
         bad: Dict[int, str] = {}
         for index, overrides in enumerate(jobs):
             why = check_job(config, overrides)
             if why is not None:
                 bad[index] = why
         if bad:
-            print(f"herlab: sweep refused, no run started: {len(bad)} of {len(jobs)} jobs have an invalid config; "
+            what = "bound values of the search space give" if search else "jobs have"
+            print(f"herlab: sweep refused, no run started: {len(bad)} of {len(jobs)} {what} an invalid config; "
                   "fix or remove these values and rerun:", file=sys.stderr)
             swept = [i for i in range(len(jobs[0])) if len({job[i] for job in jobs}) > 1]
             for index, why in bad.items():

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import hashlib
 import math
 import typing
 from dataclasses import dataclass, field
@@ -315,6 +316,9 @@ class Config:
     # episode of a cycle (budget.workers x episodes_per_cycle), as each baselines worker steps its rollouts together
     n_envs: Optional[int] = None
     vector_env: str = "sync"  # sync: envs in this process; async: one subprocess per env
+    # what `python -m herlab` returns to a sweeper that optimizes (hydra/sweeper=optuna): the mean test success over
+    # the run's last objective_epochs epochs (1: the final success rate)
+    objective_epochs: int = 1
 
 
     @property
@@ -325,7 +329,8 @@ class Config:
 
 # Top-level keys that change how a run is shown, scheduled or stored, never its results: left out of the run's
 # config hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs).
-NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart", "logger", "device")
+NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart", "logger", "device",
+                   "objective_epochs")
 
 
 # Keys added to a schema after runs were made with it, each with the value at which a run behaves as runs made before
@@ -344,8 +349,16 @@ SCHEMAS: Dict[str, Dict[str, type]] = {
 }
 
 
+# Longest run folder name: file systems allow 255 bytes, and a search's overrides (six floats of 17 digits) exceed it.
+MAX_RUN_NAME = 200
+
+
 def run_name(override_dirname: str, seed: int) -> str:
-    """The folder name of a run: its overrides (without seed) followed by the seed, so two runs never share one."""
+    """The folder name of a run: its overrides (without seed) followed by the seed, so two runs never share one.
+    Overrides too long for a file name are cut and followed by a hash of them all, which keeps names distinct."""
+    if len(override_dirname.encode()) + len(f",seed={seed}") > MAX_RUN_NAME:
+        digest = hashlib.sha1(override_dirname.encode()).hexdigest()[:12]
+        override_dirname = f"{override_dirname.encode()[:MAX_RUN_NAME - 60].decode(errors='ignore')}...{digest}"
     return f"{override_dirname},seed={seed}" if override_dirname else f"seed={seed}"
 
 

@@ -1,0 +1,84 @@
+"""Hyperparameter search with Hydra's optuna sweeper (``+search=NAME``, conf/search/; the ``[search]`` extra).
+
+Each trial is one herlab run; what it returns to the sweeper is :func:`objective`, the mean test success of its last
+``objective_epochs`` epochs, which the presets maximize. The study is kept in the sweeper's ``storage`` (a sqlite
+file for the presets), so the same command again adds ``n_trials`` more trials to it.
+
+Before the first trial starts, :func:`search_bound_jobs` gives one job per end of every searched interval and per
+value of every choice or range; the sweep callback composes and validates each, so a search space that reaches an
+invalid value (``budget.batch_size=0``, a polyak above 1) is refused before any run, as a basic sweep is.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import List, Optional
+
+from hydra.core.global_hydra import GlobalHydra
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import IntervalSweep, Override
+from omegaconf import DictConfig, OmegaConf
+
+OPTUNA_SWEEPER = "hydra_plugins.hydra_optuna_sweeper.optuna_sweeper.OptunaSweeper"
+SQLITE = "sqlite:///"
+
+
+def objective(run_dir: Path, last_epochs: int) -> float:
+    """The mean test success rate of the run's last ``last_epochs`` epochs, read from its metrics.csv."""
+    with open(Path(run_dir) / "metrics.csv", newline="") as f:
+        success = [float(row["success_rate"]) for row in csv.DictReader(f)]
+    last = success[-last_epochs:]
+    return sum(last) / len(last)
+
+
+def is_search(config: DictConfig) -> bool:
+    """Whether the multirun of ``config`` is an optuna search."""
+    return config.hydra.sweeper.get("_target_") == OPTUNA_SWEEPER
+
+
+def search_overrides(config: DictConfig) -> List[Override]:
+    """The sweeper's overrides as it reads them: ``hydra.sweeper.params``, then the command line's task overrides
+    (which may fix a searched key, or search one more)."""
+    params = config.hydra.sweeper.get("params") or {}
+    arguments = [f"{key}={value}" for key, value in params.items()]
+    arguments += list(OmegaConf.to_container(config.hydra.overrides.task, resolve=False))
+    parser = OverridesParser.create(config_loader=GlobalHydra.instance().config_loader())
+    return parser.parse_overrides(arguments)
+
+
+def bound_values(override: Override) -> List[str]:
+    """The values of one searched key worth checking: both ends of an interval, every value of a choice or range."""
+    value = override.value()
+    if isinstance(value, IntervalSweep):
+        return [str(value.start), str(value.end)]
+    return list(override.sweep_string_iterator())
+
+
+def search_bound_jobs(config: DictConfig) -> Optional[List[List[str]]]:
+    """Jobs that together reach every bound of the search space: for each searched key and each of its
+    :func:`bound_values`, the fixed overrides plus that one value (the other searched keys at their config values).
+    None when the multirun is not an optuna search."""
+    if not is_search(config):
+        return None
+    overrides = search_overrides(config)
+    fixed, searched = {}, {}
+    for override in overrides:  # a later override of a key replaces an earlier one, as in the sweeper
+        key = override.get_key_element()
+        fixed.pop(key, None)
+        searched.pop(key, None)
+        if override.is_sweep_override():
+            searched[key] = override
+        else:
+            fixed[key] = override.input_line
+    base = list(fixed.values())
+    return [base + [f"{key}={value}"] for key, override in searched.items() for value in bound_values(override)]
+
+
+def prepare_storage(config: DictConfig) -> None:
+    """Create the folder of a sqlite study file (optuna creates the file, not its folder)."""
+    if not is_search(config):
+        return
+    storage = config.hydra.sweeper.get("storage")
+    if isinstance(storage, str) and storage.startswith(SQLITE) and storage != SQLITE + ":memory:":
+        Path(storage[len(SQLITE):]).parent.mkdir(parents=True, exist_ok=True)
