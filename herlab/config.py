@@ -67,7 +67,8 @@ class AlgoConfig:
     # relabeled: statistics from HER-relabeled transitions of each new episode (baselines); episode: its raw states
     # and its desired and achieved goals
     normalizer_update: str = "relabeled"
-    clip_target: bool = True  # clip the TD target to the return range of the task's rewards (README, target clipping)
+    # clip the TD target to the return range of the task's rewards (conf/README.md, target clipping)
+    clip_target: bool = True
     precision: str = "float32"  # float32 | bfloat16 (autocast matmuls in the train step; fast on AMX CPUs)
 
 
@@ -260,7 +261,7 @@ class BudgetConfig:
     collects ``episodes_per_cycle`` episodes per cycle, takes its gradient on its own ``batch_size`` transitions and
     the gradients are averaged, and each runs ``eval_episodes`` test episodes. The mean of N workers' mean losses
     over ``batch_size`` transitions each is the mean loss over their union, so one learner taking each gradient step
-    on N x ``batch_size`` transitions follows the same schedule (README, workers).
+    on N x ``batch_size`` transitions follows the same schedule (herlab/README.md, workers).
     """
 
     epochs: int = MISSING

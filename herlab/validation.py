@@ -36,7 +36,8 @@ def validate(cfg: Config) -> None:
     require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
     budget = cfg.budget
     require(1 <= cfg.objective_epochs <= budget.epochs, "objective_epochs", cfg.objective_epochs,
-            f"an integer in [1, budget.epochs={budget.epochs}] (the last epochs whose test success a sweeper maximizes)")
+            f"an integer in [1, budget.epochs={budget.epochs}] (the last epochs whose test success a sweeper "
+            "maximizes)")
     for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes", "workers"):
         require(getattr(budget, key) >= 1, f"budget.{key}", getattr(budget, key), "an integer >= 1")
     require(budget.batches_per_cycle >= 0, "budget.batches_per_cycle", budget.batches_per_cycle, "an integer >= 0")
