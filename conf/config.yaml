@@ -35,8 +35,11 @@ hydra:
       override_dirname:
         kv_sep: "="
         item_sep: ","
-        # the seed is appended by herlab_run_name, so it is always in the folder name
-        exclude_keys: [seed, sweep]
+        # the seed is appended by herlab_run_name, so it is always in the folder name; keys that never change results
+        # (herlab.config.NON_RESULT_KEYS) stay out of it, so that `restart=true` or `torch_threads=2` on a sweep's
+        # command line finds the runs it had, instead of new folders
+        exclude_keys: [seed, sweep, progress, torch_threads, checkpoint, vector_env, restart, logger, device,
+                       objective_epochs]
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}/${herlab_run_name:${hydra.job.override_dirname},${seed}}
   sweep:

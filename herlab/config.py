@@ -176,7 +176,16 @@ class StrategyConfig:
 class LoggerConfig:
     """Where a run's numbers go besides metrics.csv, which stays the record analysis reads."""
 
-    name: str = "none"  # none | tensorboard
+    name: str = "none"  # none | tensorboard | wandb
+
+
+@dataclass
+class WandbLoggerConfig(LoggerConfig):
+    """Weights & Biases: one W&B run per session of a herlab run, its files under the run folder's wandb/."""
+
+    name: str = "wandb"
+    project: str = "herlab"
+    mode: str = "offline"  # offline: files only (`wandb sync` uploads them); online: needs `wandb login`; disabled
 
 
 # -- noise --------------------------------------------------------------------------------------------------------
@@ -304,7 +313,7 @@ class Config:
     noise: Any = MISSING
     env: Any = MISSING
     budget: BudgetConfig = MISSING
-    logger: LoggerConfig = field(default_factory=LoggerConfig)
+    logger: Any = field(default_factory=LoggerConfig)
     k: int = DEFAULT_K  # relabeled goals per real one: relabel probability 1 - 1/(1+k)
     seed: int = 0  # in [0, 2^32)
     seeding: Seeding = Seeding.shared
@@ -347,6 +356,7 @@ SCHEMAS: Dict[str, Dict[str, type]] = {
     "buffer": {"uniform": UniformConfig, "her": HERConfig, "per": PERConfig, "hgr": HGRConfig},
     "noise": {"gaussian": GaussianNoiseConfig, "ou": OUNoiseConfig, "none": NoNoiseConfig},
     "env": {"fetch": FetchConfig, "bit_flip": BitFlipConfig},
+    "logger": {"none": LoggerConfig, "tensorboard": LoggerConfig, "wandb": WandbLoggerConfig},
 }
 
 
@@ -390,6 +400,8 @@ def from_saved(saved: dict) -> Config:
     try:
         groups = {}
         for group, options in SCHEMAS.items():
+            if group == "logger" and group not in saved:  # runs saved before the logger group existed
+                continue
             node = saved[group]
             if group == "env":
                 option = "bit_flip" if node.get("id") == "BitFlipping" else "fetch"

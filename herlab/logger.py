@@ -7,32 +7,38 @@ view of the same numbers while the run trains:
 - ``tensorboard``: event files under ``<run folder>/tensorboard/``: each epoch's metrics row under ``epoch/``
   (x = env steps), each cycle's critic loss, actor loss and mean Q under ``cycle/`` (x = env steps at the end of
   the cycle's collection), and the run's config as TensorBoard hparams with the final success rate as their metric.
-  ``tensorboard --logdir RUN_OR_SWEEP_FOLDER`` shows them. Needs ``pip install -e ".[tensorboard]"``.
+  ``tensorboard --logdir RUN_OR_SWEEP_FOLDER`` shows them. Needs ``pip install -e ".[tensorboard]"``;
+- ``wandb``: a Weights & Biases run under ``<run folder>/wandb/`` with the same scalars against env steps, the
+  run's config, and the final success rate in its summary; ``logger.mode=offline`` (default) writes files only,
+  which ``wandb sync`` uploads later. Needs ``pip install -e ".[wandb]"``.
 
 A logger never changes a run's results: ``logger`` is one of the config's non-result keys.
 """
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 from typing import Optional
 
 from herlab.config import ConfigError, LoggerConfig, require
 
-LOGGERS = ("none", "tensorboard")
+LOGGERS = ("none", "tensorboard", "wandb")
 TENSORBOARD_DIR = "tensorboard"
+WANDB_MODES = ("offline", "online", "disabled")
+# the extra that installs each logger's package: (module, extra)
+PACKAGES = {"tensorboard": ("tensorboard", "tensorboard"), "wandb": ("wandb", "wandb")}
 
 
 def check_logger_config(cfg: LoggerConfig) -> None:
     """Refuse an unknown logger, or one whose package is not installed, before any work starts."""
     require(cfg.name in LOGGERS, "logger", cfg.name, f"one of {', '.join(LOGGERS)}")
-    if cfg.name == "tensorboard":
-        try:
-            import tensorboard  # noqa: F401
-        except ImportError:
-            raise ConfigError(
-                "logger=tensorboard needs the tensorboard package: pip install -e \".[tensorboard]\""
-            ) from None
+    if cfg.name == "wandb":
+        require(cfg.mode in WANDB_MODES, "logger.mode", cfg.mode, f"one of {', '.join(WANDB_MODES)}")
+    if cfg.name in PACKAGES:
+        module, extra = PACKAGES[cfg.name]
+        if importlib.util.find_spec(module) is None:
+            raise ConfigError(f"logger={cfg.name} needs the {module} package: pip install -e \".[{extra}]\"")
 
 
 class RunLogger:
@@ -74,6 +80,31 @@ class TensorBoardLogger(RunLogger):
         self.writer.close()
 
 
+class WandbLogger(RunLogger):
+    def __init__(self, run_dir: Path, config: dict, project: str, mode: str) -> None:
+        import wandb
+
+        # the run folder's name (its overrides and seed) names the W&B run; its sweep folder groups a sweep's runs
+        self.run = wandb.init(project=project, mode=mode, dir=str(run_dir), config=config, name=Path(run_dir).name,
+                              group=Path(run_dir).parent.name, reinit="create_new")
+
+    def cycle(self, env_steps, critic_loss, actor_loss, q_mean) -> None:
+        values = {"cycle/critic_loss": critic_loss, "cycle/q_mean": q_mean}
+        if actor_loss is not None:
+            values["cycle/actor_loss"] = actor_loss
+        self.run.log(values, step=env_steps)
+
+    def epoch(self, row: dict) -> None:
+        # at the env steps of the epoch's last cycle: W&B steps only go forward, and the two share them
+        values = {f"epoch/{key}": value for key, value in row.items() if key != "env_steps" and value is not None}
+        self.run.log(values, step=row["env_steps"])
+
+    def close(self, final_success_rate: Optional[float] = None) -> None:
+        if final_success_rate is not None:
+            self.run.summary["final_success_rate"] = final_success_rate
+        self.run.finish()
+
+
 def flat_hparams(config: dict, prefix: str = "") -> dict:
     """A nested config as TensorBoard hparams: dotted keys, values that are numbers, strings or bools."""
     flat = {}
@@ -93,4 +124,6 @@ def build_logger(cfg: LoggerConfig, run_dir: Path, config: dict) -> RunLogger:
     check_logger_config(cfg)
     if cfg.name == "tensorboard":
         return TensorBoardLogger(run_dir, config)
+    if cfg.name == "wandb":
+        return WandbLogger(run_dir, config, cfg.project, cfg.mode)
     return RunLogger()

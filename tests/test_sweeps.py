@@ -10,6 +10,8 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
+from herlab.config import NON_RESULT_KEYS
+
 from conftest import CONF, REPO, run_cli
 
 PRESETS = sorted(p.stem for p in (REPO / "sweeps").glob("*.yaml"))
@@ -135,6 +137,24 @@ def test_a_sweep_rerun_with_another_config_is_refused_and_the_sweep_fails(tmp_pa
     assert len(infos) == 2 and all(info["status"] == "completed" for info in infos)
     third = run_cli(common, cwd=tmp_path)  # the first sweep's config again: both runs skipped, a clean exit
     assert third.returncode == 0, third.stderr[-2000:]
+
+
+def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
+    _, cfg = sweep_params("bitflip")
+    assert set(NON_RESULT_KEYS) <= set(cfg.hydra.job.config.override_dirname.exclude_keys)
+    # so the same sweep with restart=true (and another thread count) retrains the runs it has, in their folders
+    sweep = tmp_path / "sweep"
+    common = ["-m", "algo=dqn", "env=bit_flip", "env.n_bits=4", "budget=tiny", "k=2,4", f"hydra.sweep.dir={sweep}"]
+    first = run_cli(common, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr[-2000:]
+    folders = sorted(p.name for p in sweep.iterdir() if p.is_dir())
+    assert folders == ["algo=dqn,budget=tiny,env.n_bits=4,env=bit_flip,k=2,seed=0",
+                       "algo=dqn,budget=tiny,env.n_bits=4,env=bit_flip,k=4,seed=0"]
+    started = {p: json.loads(p.read_text())["started"] for p in sweep.rglob("run.json")}
+    again = run_cli(common + ["restart=true", "torch_threads=1"], cwd=tmp_path)
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert sorted(p.name for p in sweep.iterdir() if p.is_dir()) == folders
+    assert all(json.loads(p.read_text())["started"] > when for p, when in started.items())  # trained again
 
 
 @pytest.mark.parametrize("preset,overrides,workers,epochs", [

@@ -1,2 +1,6 @@
 # metrics.csv only (every run writes it, whatever the logger)
+defaults:
+  - none_schema
+  - _self_
+
 name: none
