@@ -23,7 +23,8 @@ def test_every_group_has_options():
     assert group_options("noise") == ["gaussian", "none", "ou"]
     assert group_options("budget") == ["bitflip", "default", "hgr", "paper", "tiny"]
     assert len(group_options("env")) == 9
-    assert group_options("logger") == ["none", "tensorboard"]
+    assert group_options("logger") == ["none", "tensorboard", "wandb"]
+    assert group_options("search") == ["ddpg_fetch_push"]
 
 
 @pytest.mark.parametrize("group,option", [(g, o) for g in GROUPS for o in group_options(g)])
