@@ -1,6 +1,7 @@
 # @package _global_
 # Question: how far does plain replay get on bit flipping as n grows, and does HER keep solving it up to 50 bits?
 # Source: the HER lecture (seed 000), the bit-flipping example (DQN, random goal per episode, episode length n).
+# Precision: float32 (algo.precision's default).
 # Run: python -m herlab +sweep=bitflip
 defaults:
   - override /algo: dqn

@@ -1,6 +1,7 @@
 # @package _global_
 # Question: does every algorithm run with plain (uniform) replay? (CI runs it beside ci_tiny; learns nothing.)
 # Source: the DDPG-without-HER baseline of seeds 000 and 004, on 5-bit flipping (seed 000) for all three algorithms.
+# Precision: float32 (algo.precision's default).
 # Run: python -m herlab +sweep=ci_tiny_uniform hydra/launcher=joblib
 defaults:
   - override /env: bit_flip

@@ -4,6 +4,7 @@
 # HGR authors' settings (github.com/tunglm2203/hgr, baselines/baselines/her/experiment/config.py and README.md).
 # Per task, conf/preset_task/hgr.yaml refines budget=hgr (epochs, cycles, batches per cycle, for all three buffers)
 # and buffer=hgr (alpha, beta0, alpha', weight_norm; FetchPush 0.8, 0.5, 0, global). The command line beats both.
+# Precision: float32 (algo.precision's default).
 # Run: python -m herlab +sweep=hgr   (FetchSlide too: python -m herlab +sweep=hgr hydra.sweeper.params.env=fetch_slide)
 defaults:
   - override /budget: hgr

@@ -1,6 +1,7 @@
 # @package _global_
 # Question: how many relabeled goals per real one? k in {1, 2, 4, 8, 16} with future (relabel probability k/(1+k)).
 # Source: the HER lecture (seed 000), the HER paper's k ablation, on Push.
+# Precision: bfloat16 for the 8-worker runs (checked against float32 on this schedule: results/precision_check).
 # Run: python -m herlab +sweep=k
 # Workers: 8, as the HER paper trained Push (the HER paper's k ablation); conf/preset_task/k.yaml sets budget.workers=8 on budget=paper.
 defaults:

@@ -2,6 +2,7 @@
 # Question: does prioritized replay help HER on Slide and PickAndPlace, and does seeding env/numpy/torch with one
 # seed or with independent seeds change the result?
 # Source: the HER+PER report (seed 002), Table 1 and section 5.3.
+# Precision: float32 (algo.precision's default).
 # Run: python -m herlab +sweep=per_vs_her
 # Budget: seed 002's, one worker (conf/preset_task/per_vs_her.yaml on budget=paper): 200 epochs of 50 cycles x (2 roll-outs of 50 steps, 40 batches).
 defaults:

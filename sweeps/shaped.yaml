@@ -1,6 +1,7 @@
 # @package _global_
 # Question: does a shaped (dense) reward help, with or without HER? The HER paper found shaping hurt on Fetch.
 # Source: the HER lecture (seed 000), "Reward shaping performance" (Figure 5), on Push.
+# Precision: bfloat16 for the 8-worker runs (checked against float32 on this schedule: results/precision_check).
 # Run: python -m herlab +sweep=shaped
 # Workers: 8, as the HER paper trained Push (the HER paper's reward-shaping figure); conf/preset_task/shaped.yaml sets budget.workers=8 on budget=paper.
 defaults:

@@ -4,6 +4,7 @@
 # with one goal), asked here on bit flipping with DQN, where plain DQN fails beyond a few bits: the goal is all ones
 # in every episode (env.fixed_goal=true, SB3's own env). The seed's figure is on Push, Slide and PickAndPlace; there:
 # python -m herlab -m env=fetch_push env.fixed_goal=true buffer=uniform,her budget=paper seed=0,1,2
+# Precision: float32 (algo.precision's default).
 # Run: python -m herlab +sweep=single_goal            (add budget=tiny seed=0 for a smoke test)
 defaults:
   - override /algo: dqn

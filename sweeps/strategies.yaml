@@ -1,6 +1,7 @@
 # @package _global_
 # Question: which goal strategy works best: final, future, episode or random?
 # Source: the HER lecture (seed 000), "Choosing different goals" (the HER paper's strategy comparison), on Push.
+# Precision: bfloat16 for the 8-worker runs (checked against float32 on this schedule: results/precision_check).
 # Run: python -m herlab +sweep=strategies
 # Workers: 8, as the HER paper trained Push (the HER paper's strategy comparison); conf/preset_task/strategies.yaml sets budget.workers=8 on budget=paper.
 defaults:

@@ -31,11 +31,15 @@ def test_every_preset_is_there():
 
 
 @pytest.mark.parametrize("name", PRESETS)
-def test_preset_names_its_question_and_source(name):
-    head = (REPO / "sweeps" / f"{name}.yaml").read_text().split("\n")[:8]
+def test_preset_names_its_question_source_and_precision(name):
+    from conftest import typed_cfg
+
+    head = (REPO / "sweeps" / f"{name}.yaml").read_text().split("\n")[:10]
     text = "\n".join(head)
     assert text.startswith("# @package _global_")
     assert "# Question:" in text and "# Source:" in text and "seed 00" in text
+    (precision,) = [line for line in head if line.startswith("# Precision:")]
+    assert typed_cfg([f"+sweep={name}"]).algo.precision in precision
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -157,22 +161,26 @@ def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
     assert all(json.loads(p.read_text())["started"] > when for p, when in started.items())  # trained again
 
 
-@pytest.mark.parametrize("preset,overrides,workers,epochs", [
-    ("her_vs_ddpg", ["env=fetch_reach"], 1, 50),  # seed 004: Reach in one thread
-    ("her_vs_ddpg", ["env=fetch_push", "buffer=uniform"], 8, 50),  # ... the others in eight
-    ("her_vs_ddpg", ["env=fetch_slide"], 8, 50),
-    ("her_vs_ddpg", ["env=fetch_pick_and_place"], 8, 50),
-    ("strategies", ["strategy=final"], 8, 50),  # the HER paper's 8 workers
-    ("k", ["k=16"], 8, 50),
-    ("shaped", ["env=fetch_push_dense", "buffer=uniform"], 8, 50),
-    ("per_vs_her", ["env=fetch_slide", "buffer=per"], 1, 200),  # seed 002: one worker, 200 epochs
-    ("noise_algo", ["noise=ou", "algo=td3"], 1, 200),
-    ("k", ["budget=tiny"], 1, 2),  # a smoke test stays tiny
-    ("per_vs_her", ["budget=tiny"], 1, 2),
-    ("k", ["budget.workers=2"], 2, 50),  # the command line beats the preset
+@pytest.mark.parametrize("preset,overrides,workers,epochs,precision", [
+    ("her_vs_ddpg", ["env=fetch_reach"], 1, 50, "float32"),  # seed 004: Reach in one thread
+    ("her_vs_ddpg", ["env=fetch_push", "buffer=uniform"], 8, 50, "bfloat16"),  # ... the others in eight
+    ("her_vs_ddpg", ["env=fetch_slide"], 8, 50, "bfloat16"),
+    ("her_vs_ddpg", ["env=fetch_pick_and_place"], 8, 50, "bfloat16"),
+    ("strategies", ["strategy=final"], 8, 50, "bfloat16"),  # the HER paper's 8 workers
+    ("k", ["k=16"], 8, 50, "bfloat16"),
+    ("shaped", ["env=fetch_push_dense", "buffer=uniform"], 8, 50, "bfloat16"),
+    ("per_vs_her", ["env=fetch_slide", "buffer=per"], 1, 200, "float32"),  # seed 002: one worker, 200 epochs
+    ("noise_algo", ["noise=ou", "algo=td3"], 1, 200, "float32"),
+    ("hgr", ["env=fetch_push"], 1, 300, "float32"),
+    ("k", ["budget=tiny"], 1, 2, "float32"),  # a smoke test stays tiny
+    ("per_vs_her", ["budget=tiny"], 1, 2, "float32"),
+    ("k", ["budget.workers=2"], 2, 50, "bfloat16"),  # the command line beats the preset
+    ("her_vs_ddpg", ["env=fetch_push", "algo.precision=float32"], 8, 50, "float32"),
 ])
-def test_presets_run_their_seeds_worker_counts(preset, overrides, workers, epochs):
+def test_presets_run_their_seeds_worker_counts_and_precision(preset, overrides, workers, epochs, precision):
+    """Each preset's workers, epochs and precision: 8 workers in bfloat16 where the precision check showed the two
+    learn alike on that schedule (results/precision_check), float32 elsewhere."""
     from conftest import typed_cfg
 
-    budget = typed_cfg([f"+sweep={preset}", *overrides]).budget
-    assert (budget.workers, budget.epochs) == (workers, epochs)
+    cfg = typed_cfg([f"+sweep={preset}", *overrides])
+    assert (cfg.budget.workers, cfg.budget.epochs, cfg.algo.precision) == (workers, epochs, precision)

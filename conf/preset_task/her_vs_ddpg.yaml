@@ -5,3 +5,4 @@
 # on the command line (budget=tiny) skips it, and budget.workers=N beats it.
 defaults:
   - optional her_vs_ddpg/budget@budget: ${budget}_${env}
+  - optional her_vs_ddpg/algo@algo: ${budget}_${env}  # bfloat16 for the 8-worker tasks
