@@ -243,6 +243,9 @@ class FetchConfig(EnvConfig):
     """A gymnasium-robotics Fetch task; ``sparse`` must match the id (``...Dense-v4`` is the dense reward)."""
 
     sparse: bool = True  # rewards are -1 (goal not reached) / 0 (reached); false: minus the distance
+    # the dense reward (sparse=false): distance, gymnasium's -|g - ag|; squared_distance, -|g - ag|^2, the shaped
+    # reward of the HER paper's Figure 5 (seed 000)
+    dense_reward: str = "distance"
     # with fixed_goal: the goal of the env's first episode after reset(seed=fixed_goal_seed), i.e. one draw from the
     # task's own goal distribution, the same for every run and seed of the config
     fixed_goal_seed: int = 0
@@ -346,7 +349,7 @@ NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "res
 # Keys added to a schema after runs were made with it, each with the value at which a run behaves as runs made before
 # the key existed. At that value the key is left out of the run hashes (herlab.run_folder), so the folders of earlier
 # runs still continue, extend or skip under the code that added it. (group, key) -> neutral value.
-ADDED_KEYS = {("env", "fixed_goal"): False, ("env", "fixed_goal_seed"): 0}
+ADDED_KEYS = {("env", "fixed_goal"): False, ("env", "fixed_goal_seed"): 0, ("env", "dense_reward"): "distance"}
 
 
 # The schema of every option of every group with more than one schema: conf/<group>/<option>.yaml names

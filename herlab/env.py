@@ -114,7 +114,8 @@ def _register_robotics() -> None:
 # per step, as OpenAI baselines clips every Fetch return to [-1/(1-gamma), 0]: both reward arms of a comparison are
 # clipped alike. Fetch's goals lie within 0.45 m of the gripper's or object's start; only an object pushed off the
 # table gets farther.
-DENSE_DISTANCE_BOUND = 1.0
+DENSE_DISTANCE_BOUND = 1.0  # and so 1 m^2 for the squared distance
+DENSE_REWARDS = ("distance", "squared_distance")
 
 
 def check_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
@@ -148,6 +149,9 @@ def check_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
     require(cfg.sparse != dense_id, "env.sparse", cfg.sparse,
             f"{not dense_id} for env.id={spec.id!r}: the reward is set by the env id "
             f"({'...Dense-v4 ids are dense' if dense_id else 'choose a ...Dense-v4 env for the dense reward'})")
+    require(cfg.dense_reward in DENSE_REWARDS, "env.dense_reward", cfg.dense_reward, f"one of {list(DENSE_REWARDS)}")
+    require(dense_id or cfg.dense_reward == "distance", "env.dense_reward", cfg.dense_reward,
+            f"'distance' (the default) for the sparse env.id={spec.id!r}: the dense reward applies to ...Dense-v4 ids")
     if discrete_algo:
         raise ConfigError(
             f"env={cfg.name} ({spec.id}) has continuous actions, which algo=dqn cannot act in: "
@@ -209,6 +213,8 @@ def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
     unwrapped = probe.unwrapped
 
     def compute_reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        if not cfg.sparse and cfg.dense_reward == "squared_distance":  # seed 000's shaped reward -|g - s'|^2
+            return -np.sum(np.square(achieved_goal - desired_goal), axis=-1, dtype=np.float32)
         # Fetch's compute_reward is vectorized over a leading batch axis and ignores info.
         return np.asarray(unwrapped.compute_reward(achieved_goal, desired_goal, None), dtype=np.float32)
 

@@ -1,6 +1,8 @@
 # @package _global_
 # Question: does a shaped (dense) reward help, with or without HER? The HER paper found shaping hurt on Fetch.
 # Source: the HER lecture (seed 000), "Reward shaping performance" (Figure 5), on Push.
+# Reward: the dense arm's is the seed's -|g - s'_object|^2 (env.dense_reward=squared_distance, set in
+# conf/preset_task/shaped/env); env.dense_reward=distance gives gymnasium's FetchPushDense reward, -|g - s'|.
 # Precision: bfloat16 for the 8-worker runs (checked against float32 on this schedule: results/precision_check).
 # Run: python -m herlab +sweep=shaped
 # Workers: 8, as the HER paper trained Push (the HER paper's reward-shaping figure); conf/preset_task/shaped.yaml sets budget.workers=8 on budget=paper.

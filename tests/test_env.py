@@ -101,3 +101,30 @@ def test_unknown_env_id_is_refused():
     cfg.id = "NoSuchEnv-v0"
     with pytest.raises(ConfigError, match="gymnasium does not know it"):
         make_task(cfg, discrete=False)
+
+
+def test_squared_distance_is_the_seeds_shaped_reward():
+    """env.dense_reward=squared_distance: r = -|g - ag|^2 (seed 000's Figure 5), recomputed for relabeled goals too."""
+    task = make_task(typed_cfg(["env=fetch_push_dense", "env.dense_reward=squared_distance"]).env, discrete=False)
+    goals = np.array([[1.0, 1.0, 0.4], [1.2, 0.8, 0.4]], np.float32)
+    achieved = goals + np.array([[0.3, 0.4, 0.0], [0.0, 0.0, 0.1]], np.float32)  # distances 0.5 and 0.1
+    np.testing.assert_allclose(task.compute_reward(achieved, goals), [-0.25, -0.01], rtol=1e-5)
+    assert task.reward_range == (-1.0, 0.0)
+    distance = make_task(typed_cfg(["env=fetch_push_dense"]).env, discrete=False)  # gymnasium's -distance
+    np.testing.assert_allclose(distance.compute_reward(achieved, goals), [-0.5, -0.1], rtol=1e-5)
+
+
+@pytest.mark.parametrize("overrides,message", [
+    (["env=fetch_push", "env.dense_reward=squared_distance"], "'distance' .* for the sparse env.id='FetchPush-v4'"),
+    (["env=fetch_push_dense", "env.dense_reward=cubic"], r"one of \['distance', 'squared_distance'\]"),
+])
+def test_a_dense_reward_that_does_nothing_or_does_not_exist_is_refused(overrides, message):
+    from herlab.validation import validate
+
+    with pytest.raises(ConfigError, match=message):
+        validate(typed_cfg(overrides))
+
+
+def test_the_shaped_presets_dense_arm_uses_the_squared_distance():
+    assert typed_cfg(["+sweep=shaped", "env=fetch_push_dense"]).env.dense_reward == "squared_distance"
+    assert typed_cfg(["+sweep=shaped", "env=fetch_push"]).env.dense_reward == "distance"

@@ -71,3 +71,25 @@ def test_results_stay_small_and_plain():
     assert stated, "results/STATUS.md states no total size"
     says = float(stated.group(1))
     assert abs(says - total_mb) < 0.5, f"STATUS.md says {says} MB, results/ is {total_mb:.1f} MB"
+
+
+COMMITTED_RUNS = sorted(p.parent for p in RESULTS.glob("**/run.json"))
+
+
+@pytest.mark.parametrize("run_dir", COMMITTED_RUNS, ids=lambda p: str(p.relative_to(RESULTS))[:80])
+def test_committed_runs_keep_their_hash_under_todays_schema(run_dir):
+    """Keys added to the schema after a run was made (herlab.config.ADDED_KEYS) leave its hash as it was, so its
+    folder still resumes, extends or is skipped: the hash of its config.yaml read back today is run.json's."""
+    import yaml
+
+    from herlab.config import from_saved
+    from herlab.run_folder import config_hash
+
+    saved = yaml.safe_load((run_dir / "config.yaml").read_text())
+    digest = config_hash(from_saved(saved))
+    if "random_goal" in saved["env"]:
+        # saved before env.fixed_goal replaced env.random_goal (a rename, not an added key): read back with the
+        # same meaning, but hashed under the new name, so such a run can be read and analysed, not continued
+        assert saved["env"]["name"] == "bit_flip"
+        return
+    assert digest == json.loads((run_dir / "run.json").read_text())["config_hash"]

@@ -3,3 +3,4 @@
 defaults:
   - optional her_paper_workers@budget: ${budget}
   - optional her_paper_precision@algo: ${budget}
+  - optional shaped/env@env: ${env}  # the dense arm's reward: the seed's squared distance
