@@ -79,6 +79,10 @@ def test_a_search_space_reaching_an_invalid_value_is_refused_before_any_trial(tm
 
 def test_every_bound_of_the_preset_space_is_a_valid_config():
     """The preset's own space passes the check that refuses the one above (each interval end, each choice)."""
+    preset = typed_cfg(["+search=ddpg_fetch_push"])
+    validate(preset)
+    assert (preset.env.id, preset.budget.workers, preset.budget.epochs, preset.objective_epochs) == (
+        "FetchPush-v4", 8, 10, 3)
     space = preset_space()
     assert set(space) == {"algo.learning_rate", "algo.polyak", "algo.action_l2", "k", "noise.sigma",
                           "budget.batch_size"}
