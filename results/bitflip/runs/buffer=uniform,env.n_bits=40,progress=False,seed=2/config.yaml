@@ -24,23 +24,28 @@ noise:
 env:
   name: bit_flip
   id: BitFlipping
+  fixed_goal: false
   n_bits: 40
   max_steps: null
-  random_goal: true
   continuous: null
 budget:
-  epochs: 50
-  cycles: 10
+  epochs: 5
+  cycles: 50
   episodes_per_cycle: 2
   batches_per_cycle: 40
   batch_size: 128
-  eval_episodes: 50
+  eval_episodes: 10
+  workers: 8
+logger:
+  name: none
 k: 4
 seed: 2
 seeding: shared
 torch_threads: null
+device: auto
 progress: false
 checkpoint: true
 restart: false
-n_envs: 1
+n_envs: null
 vector_env: sync
+objective_epochs: 1

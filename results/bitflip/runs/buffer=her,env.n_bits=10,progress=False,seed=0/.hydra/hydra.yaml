@@ -2,10 +2,21 @@ hydra:
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}/${herlab_run_name:${hydra.job.override_dirname},${seed}}
   sweep:
-    dir: /work/campaign/bitflip
+    dir: /work/campaign/bitflip_paper
     subdir: ${herlab_run_name:${hydra.job.override_dirname},${seed}}
   launcher:
-    _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
+    _target_: hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher
+    n_jobs: 2
+    backend: null
+    prefer: processes
+    require: null
+    verbose: 0
+    timeout: null
+    pre_dispatch: 2*n_jobs
+    batch_size: auto
+    temp_folder: null
+    max_nbytes: null
+    mmap_mode: r
   sweeper:
     _target_: hydra._internal.core_plugins.basic_sweeper.BasicSweeper
     max_batch_size: null
@@ -115,18 +126,22 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.sweep.dir=/work/campaign/bitflip
+    - hydra/launcher=joblib
+    - hydra.launcher.n_jobs=2
+    - hydra.job.config.override_dirname.exclude_keys=[seed,sweep,budget.epochs]
+    - hydra.sweep.dir=/work/campaign/bitflip_paper
     task:
     - env.n_bits=10
     - buffer=her
     - seed=0
     - +sweep=bitflip
+    - budget.epochs=5
     - progress=False
   job:
     name: herlab
     chdir: null
     override_dirname: buffer=her,env.n_bits=10,progress=False
-    id: '9'
+    id: herlab_9
     num: 9
     config_name: config
     env_set: {}
@@ -138,23 +153,25 @@ hydra:
         exclude_keys:
         - seed
         - sweep
+        - budget.epochs
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/main
+    cwd: /work/campaign_25a5228
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/main/conf
+    - path: /work/campaign_25a5228/conf
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/campaign/bitflip/buffer=her,env.n_bits=10,progress=False,seed=0
+    output_dir: /work/campaign/bitflip_paper/buffer=her,env.n_bits=10,progress=False,seed=0
     choices:
       sweep: bitflip
+      logger: none
       budget: bitflip
       env: bit_flip
       strategy: future
@@ -169,6 +186,6 @@ hydra:
       hydra/hydra_help: default
       hydra/help: default
       hydra/sweeper: basic
-      hydra/launcher: basic
+      hydra/launcher: joblib
       hydra/output: default
   verbose: false

@@ -2,4 +2,5 @@
 - buffer=her
 - seed=1
 - +sweep=bitflip
+- budget.epochs=5
 - progress=False

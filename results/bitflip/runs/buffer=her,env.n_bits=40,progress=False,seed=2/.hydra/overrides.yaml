@@ -2,4 +2,5 @@
 - buffer=her
 - seed=2
 - +sweep=bitflip
+- budget.epochs=5
 - progress=False

@@ -2,4 +2,5 @@
 - buffer=uniform
 - seed=1
 - +sweep=bitflip
+- budget.epochs=5
 - progress=False

@@ -1,0 +1,5 @@
+- env.n_bits=50
+- buffer=her
+- seed=0
+- +sweep=bitflip
+- progress=False

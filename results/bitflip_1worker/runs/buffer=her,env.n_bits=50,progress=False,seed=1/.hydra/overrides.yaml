@@ -1,0 +1,5 @@
+- env.n_bits=50
+- buffer=her
+- seed=1
+- +sweep=bitflip
+- progress=False

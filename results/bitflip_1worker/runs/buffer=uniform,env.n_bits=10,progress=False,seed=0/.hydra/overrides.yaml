@@ -1,0 +1,5 @@
+- env.n_bits=10
+- buffer=uniform
+- seed=0
+- +sweep=bitflip
+- progress=False

@@ -1,0 +1,5 @@
+- env.n_bits=10
+- buffer=uniform
+- seed=2
+- +sweep=bitflip
+- progress=False

@@ -1,0 +1,5 @@
+- env.n_bits=20
+- buffer=uniform
+- seed=1
+- +sweep=bitflip
+- progress=False

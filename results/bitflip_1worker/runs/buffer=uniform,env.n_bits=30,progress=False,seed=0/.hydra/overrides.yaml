@@ -1,0 +1,5 @@
+- env.n_bits=30
+- buffer=uniform
+- seed=0
+- +sweep=bitflip
+- progress=False

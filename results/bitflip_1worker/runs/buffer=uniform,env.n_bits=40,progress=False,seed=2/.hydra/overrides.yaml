@@ -1,0 +1,5 @@
+- env.n_bits=40
+- buffer=uniform
+- seed=2
+- +sweep=bitflip
+- progress=False

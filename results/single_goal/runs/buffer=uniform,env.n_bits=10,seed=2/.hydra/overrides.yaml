@@ -1,0 +1,7 @@
+- env.n_bits=10
+- buffer=uniform
+- seed=2
+- +sweep=single_goal
+- budget.epochs=5
+- progress=False
+- torch_threads=1
