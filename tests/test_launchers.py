@@ -25,7 +25,9 @@ def test_joblib_shares_the_cores_among_jobs(tmp_path, n_jobs):
 
 
 def test_basic_launcher_gives_each_run_all_cores_and_explicit_threads_win(tmp_path):
-    result = run_cli(["-m", "budget=tiny", "torch_threads=null,1,3", f"hydra.sweep.dir={tmp_path}/s"], cwd=tmp_path)
+    # torch_threads never changes results, so it is not in folder names: one folder per job here
+    result = run_cli(["-m", "budget=tiny", "torch_threads=null,1,3", f"hydra.sweep.dir={tmp_path}/s",
+                      "hydra.sweep.subdir=job${hydra.job.num}"], cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     threads = sorted(json.loads(p.read_text())["torch_threads"] for p in (tmp_path / "s").rglob("run.json"))
     assert threads == sorted([CORES, 1, 3])
