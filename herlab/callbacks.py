@@ -18,13 +18,14 @@ from typing import Any, Dict, List, Optional
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.global_hydra import GlobalHydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 from omegaconf.errors import OmegaConfBaseException
 
 from herlab.config import ConfigError, to_config
-from herlab.search import prepare_storage, search_bound_jobs
+from herlab.search import is_search, prepare_storage, search_bound_jobs
 from herlab.validation import validate
 
 BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
@@ -41,12 +42,18 @@ def sweep_jobs(config: DictConfig) -> Optional[List[List[str]]]:
     line's task overrides, so a command-line value replaces the preset's, and takes the product of the lists."""
     if config.hydra.sweeper.get("_target_") != BASIC_SWEEPER:
         return None
+    (jobs,) = BasicSweeper.split_arguments(sweeper_overrides(config), max_batch_size=None)
+    return jobs
+
+
+def sweeper_overrides(config: DictConfig) -> List[Override]:
+    """The overrides a sweeper reads (the basic one and optuna's alike): ``hydra.sweeper.params``, then the command
+    line's task overrides, parsed."""
     params = config.hydra.sweeper.get("params") or {}
     arguments = [f"{key}={value}" for key, value in params.items()]
     arguments += list(OmegaConf.to_container(config.hydra.overrides.task, resolve=False))
     parser = OverridesParser.create(config_loader=GlobalHydra.instance().config_loader())
-    (jobs,) = BasicSweeper.split_arguments(parser.parse_overrides(arguments), max_batch_size=None)
-    return jobs
+    return parser.parse_overrides(arguments)
 
 
 def check_job(config: DictConfig, overrides: List[str]) -> Optional[str]:
@@ -89,9 +96,9 @@ class SweepSummary(Callback):
         search = jobs is None
         if search:
             # an optuna search: its trials are only known as it runs, so the bounds of its search space are checked
-            jobs = search_bound_jobs(config)
-            if jobs is None:
+            if not is_search(config):
                 return  # another sweeper: each job is validated as it starts
+            jobs = search_bound_jobs(sweeper_overrides(config))
         bad: Dict[int, str] = {}
         for index, overrides in enumerate(jobs):
             why = check_job(config, overrides)

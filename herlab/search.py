@@ -13,12 +13,10 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
-from typing import List, Optional
+from typing import List
 
-from hydra.core.global_hydra import GlobalHydra
-from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import IntervalSweep, Override
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 OPTUNA_SWEEPER = "hydra_plugins.hydra_optuna_sweeper.optuna_sweeper.OptunaSweeper"
 SQLITE = "sqlite:///"
@@ -37,16 +35,6 @@ def is_search(config: DictConfig) -> bool:
     return config.hydra.sweeper.get("_target_") == OPTUNA_SWEEPER
 
 
-def search_overrides(config: DictConfig) -> List[Override]:
-    """The sweeper's overrides as it reads them: ``hydra.sweeper.params``, then the command line's task overrides
-    (which may fix a searched key, or search one more)."""
-    params = config.hydra.sweeper.get("params") or {}
-    arguments = [f"{key}={value}" for key, value in params.items()]
-    arguments += list(OmegaConf.to_container(config.hydra.overrides.task, resolve=False))
-    parser = OverridesParser.create(config_loader=GlobalHydra.instance().config_loader())
-    return parser.parse_overrides(arguments)
-
-
 def bound_values(override: Override) -> List[str]:
     """The values of one searched key worth checking: both ends of an interval, every value of a choice or range."""
     value = override.value()
@@ -55,13 +43,10 @@ def bound_values(override: Override) -> List[str]:
     return list(override.sweep_string_iterator())
 
 
-def search_bound_jobs(config: DictConfig) -> Optional[List[List[str]]]:
-    """Jobs that together reach every bound of the search space: for each searched key and each of its
-    :func:`bound_values`, the fixed overrides plus that one value (the other searched keys at their config values).
-    None when the multirun is not an optuna search."""
-    if not is_search(config):
-        return None
-    overrides = search_overrides(config)
+def search_bound_jobs(overrides: List[Override]) -> List[List[str]]:
+    """Jobs that together reach every bound of the search space of ``overrides`` (the sweeper's, parsed): for each
+    searched key and each of its :func:`bound_values`, the fixed overrides plus that one value (the other searched
+    keys at their config values)."""
     fixed, searched = {}, {}
     for override in overrides:  # a later override of a key replaces an earlier one, as in the sweeper
         key = override.get_key_element()
