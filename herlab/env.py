@@ -212,11 +212,17 @@ def _gymnasium_task(cfg: EnvConfig) -> GoalTask:
         raise ConfigError(f"env.id={cfg.id!r} has no max_episode_steps; herlab stores whole episodes")
     unwrapped = probe.unwrapped
 
-    def compute_reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
-        if not cfg.sparse and cfg.dense_reward == "squared_distance":  # seed 000's shaped reward -|g - s'|^2
-            return -np.sum(np.square(achieved_goal - desired_goal), axis=-1, dtype=np.float32)
+    def env_reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
         # Fetch's compute_reward is vectorized over a leading batch axis and ignores info.
         return np.asarray(unwrapped.compute_reward(achieved_goal, desired_goal, None), dtype=np.float32)
+
+    def squared_distance_reward(achieved_goal: np.ndarray, desired_goal: np.ndarray) -> np.ndarray:
+        # seed 000's shaped reward -|g - s'|^2
+        return -np.sum(np.square(achieved_goal - desired_goal), axis=-1, dtype=np.float32)
+
+    # chosen once here, not on every sampled batch
+    squared = not cfg.sparse and cfg.dense_reward == "squared_distance"
+    compute_reward = squared_distance_reward if squared else env_reward
 
     if cfg.fixed_goal:
         goal = fixed_fetch_goal(cfg.id, cfg.fixed_goal_seed)
