@@ -245,7 +245,10 @@ class RunFolder:
             )
         self.info.update(status="running", epochs=cfg.budget.epochs, epochs_completed=rows, config_hash=digest,
                          identity_hash=identity, error=None, finished=None, final_success_rate=None)
-        self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows})
+        # A resumed run may continue with other threads or another device than it started with: each resume
+        # records its own, so run.json never claims the first segment's for the whole run.
+        self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows,
+                                                    "torch_threads": cfg.torch_threads, "device": cfg.device})
         self.info["versions"] = package_versions()
         self._write_info()
 

@@ -135,6 +135,17 @@ def test_a_finished_run_is_extended_to_more_epochs(tmp_path):
     assert "epochs: 3" in (folder / "config.yaml").read_text()
 
 
+def test_each_resume_records_its_threads_and_device(tmp_path):
+    folder = tmp_path / "run"
+    args = ["budget=tiny", f"hydra.run.dir={folder}", "device=cpu"]
+    assert run_cli(args + ["torch_threads=1"], cwd=tmp_path).returncode == 0
+    extended = run_cli(args + ["torch_threads=2", "budget.epochs=3"], cwd=tmp_path)
+    assert extended.returncode == 0, extended.stderr[-2000:]
+    info = json.loads((folder / "run.json").read_text())
+    assert info["torch_threads"] == 1  # what the run started with
+    assert [(r["epochs_completed"], r["torch_threads"], r["device"]) for r in info["resumed"]] == [(2, 2, "cpu")]
+
+
 def test_extending_without_a_checkpoint_is_refused(tmp_path):
     train(typed_cfg(["budget=tiny", "progress=false", "checkpoint=false"]), tmp_path / "none")
     with pytest.raises(RunFolderMismatch, match="no checkpoint.pt .it ran with checkpoint=false"):
