@@ -93,3 +93,17 @@ def test_committed_runs_keep_their_hash_under_todays_schema(run_dir):
         assert saved["env"]["name"] == "bit_flip"
         return
     assert digest == json.loads((run_dir / "run.json").read_text())["config_hash"]
+
+
+def test_a_run_shared_by_two_presets_is_the_same_run():
+    """An arm two presets share (strategies' `future` is her_vs_ddpg's Push her arm, ...) is committed in both
+    folders as a copy of one run: wherever two committed runs have the same config hash, their metrics agree."""
+    by_hash = {}
+    for run_dir in COMMITTED_RUNS:
+        digest = json.loads((run_dir / "run.json").read_text())["config_hash"]
+        by_hash.setdefault(digest, []).append(run_dir)
+    for digest, dirs in by_hash.items():
+        first = pd.read_csv(dirs[0] / "metrics.csv").drop(columns="wall_s")
+        for other in dirs[1:]:
+            again = pd.read_csv(other / "metrics.csv").drop(columns="wall_s")
+            pd.testing.assert_frame_equal(first, again, obj=f"{dirs[0].relative_to(RESULTS)} vs {other.relative_to(RESULTS)}")
