@@ -4,6 +4,7 @@ Sections move between README.md and the folder READMEs as the project grows; thi
 a section that moved."""
 
 import re
+from functools import lru_cache
 from pathlib import Path
 
 import pytest
@@ -25,13 +26,14 @@ def github_anchor(heading: str) -> str:
     return text.replace(" ", "-")
 
 
-def anchors(path: Path) -> set:
+@lru_cache(maxsize=None)  # many links lead to the same few files: read and parse each once
+def anchors(path: Path) -> frozenset:
     found = set()
     for line in FENCE.sub("", path.read_text()).splitlines():
         match = re.match(r"#+\s+(.*)", line)
         if match:
             found.add(github_anchor(match.group(1)))
-    return found
+    return frozenset(found)
 
 
 def relative_links(path: Path):
