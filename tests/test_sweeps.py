@@ -172,6 +172,8 @@ def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
     ("per_vs_her", ["env=fetch_slide", "buffer=per"], 1, 200, "float32"),  # seed 002: one worker, 200 epochs
     ("noise_algo", ["noise=ou", "algo=td3"], 1, 200, "float32"),
     ("hgr", ["env=fetch_push"], 1, 300, "float32"),
+    ("bitflip", ["env.n_bits=50"], 8, 50, "float32"),  # the HER paper's bit-flipping schedule, as 8 workers
+    ("single_goal", ["env.n_bits=30"], 8, 50, "float32"),
     ("k", ["budget=tiny"], 1, 2, "float32"),  # a smoke test stays tiny
     ("per_vs_her", ["budget=tiny"], 1, 2, "float32"),
     ("k", ["budget.workers=2"], 2, 50, "bfloat16"),  # the command line beats the preset

@@ -1,0 +1,10 @@
+- algo=dqn
+- env=bit_flip
+- noise=none
+- budget=bitflip
+- env.n_bits=50
+- buffer=her
+- seed=0
+- budget.epochs=60
+- progress=false
+- torch_threads=1
