@@ -97,13 +97,19 @@ def test_committed_runs_keep_their_hash_under_todays_schema(run_dir):
 
 def test_a_run_shared_by_two_presets_is_the_same_run():
     """An arm two presets share (strategies' `future` is her_vs_ddpg's Push her arm, ...) is committed in both
-    folders as a copy of one run: wherever two committed runs have the same config hash, their metrics agree."""
-    by_hash = {}
+    folders as a copy of one run, and a run trained on further (bitflip_probe) starts as its shorter twin did:
+    wherever two committed runs have the same identity hash (the config but for budget.epochs), their metrics agree
+    on the epochs both have."""
+    by_identity = {}
     for run_dir in COMMITTED_RUNS:
-        digest = json.loads((run_dir / "run.json").read_text())["config_hash"]
-        by_hash.setdefault(digest, []).append(run_dir)
-    for digest, dirs in by_hash.items():
+        digest = json.loads((run_dir / "run.json").read_text())["identity_hash"]
+        by_identity.setdefault(digest, []).append(run_dir)
+    shared = {digest: dirs for digest, dirs in by_identity.items() if len(dirs) > 1}
+    assert shared  # the copies above are committed, so this test compares something
+    for dirs in shared.values():
         first = pd.read_csv(dirs[0] / "metrics.csv").drop(columns="wall_s")
         for other in dirs[1:]:
             again = pd.read_csv(other / "metrics.csv").drop(columns="wall_s")
-            pd.testing.assert_frame_equal(first, again, obj=f"{dirs[0].relative_to(RESULTS)} vs {other.relative_to(RESULTS)}")
+            common = min(len(first), len(again))
+            pd.testing.assert_frame_equal(first.head(common), again.head(common),
+                                          obj=f"{dirs[0].relative_to(RESULTS)} vs {other.relative_to(RESULTS)}")

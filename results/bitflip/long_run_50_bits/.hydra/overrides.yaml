@@ -1,9 +1,0 @@
-- algo=dqn
-- env=bit_flip
-- env.n_bits=50
-- noise=none
-- budget=bitflip
-- buffer=her
-- seed=0
-- torch_threads=1
-- progress=false
