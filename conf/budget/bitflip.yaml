@@ -5,7 +5,7 @@
 # budget.workers=1 budget.episodes_per_cycle=16 budget.eval_episodes=80 (steps on 128 transitions).
 # Epochs: the paper does not state them for its bit-flipping figure. 50 here, because 50 bits is the slowest n: a
 # DQN + HER run on 50 bits (seed 0) stays at 0.00 test success through epoch 11, reaches 0.93 at epoch 35 and 1.00
-# at epoch 40 (results/bitflip/README.md); 10 epochs, this budget's earlier length, leave 40 and 50 bits at 0.00.
+# at epoch 40 (results/bitflip_probe/README.md); 10 epochs, this budget's earlier length, leave 40 and 50 bits at 0.00.
 epochs: 50
 cycles: 50
 episodes_per_cycle: 2
