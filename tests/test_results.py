@@ -95,7 +95,7 @@ def test_committed_runs_keep_their_hash_under_todays_schema(run_dir):
     assert digest == json.loads((run_dir / "run.json").read_text())["config_hash"]
 
 
-def test_a_run_shared_by_two_presets_is_the_same_run():
+def test_runs_of_one_config_agree_on_the_epochs_both_have():
     """An arm two presets share (strategies' `future` is her_vs_ddpg's Push her arm, ...) is committed in both
     folders as a copy of one run, and a run trained on further (bitflip_probe) starts as its shorter twin did:
     wherever two committed runs have the same identity hash (the config but for budget.epochs), their metrics agree
