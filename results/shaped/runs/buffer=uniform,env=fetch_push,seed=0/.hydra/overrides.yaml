@@ -1,0 +1,6 @@
+- env=fetch_push
+- buffer=uniform
+- seed=0
+- +sweep=her_vs_ddpg
+- budget.epochs=10
+- progress=False

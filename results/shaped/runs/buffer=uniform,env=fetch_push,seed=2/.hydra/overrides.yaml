@@ -1,0 +1,7 @@
+- env=fetch_push
+- buffer=uniform
+- seed=2
+- +sweep=her_vs_ddpg
+- budget.epochs=10
+- progress=False
+- torch_threads=1

@@ -1,0 +1,7 @@
+- env=fetch_push_dense
+- buffer=uniform
+- seed=2
+- +sweep=shaped
+- budget.epochs=10
+- progress=False
+- torch_threads=1
