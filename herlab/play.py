@@ -6,9 +6,10 @@
 
 It loads the run's last checkpoint (the last completed epoch: a run still training can be watched, the checkpoint
 is replaced whole after each epoch) into the run's own config (its ``config.yaml``, not today's conf/), runs
-deterministic test episodes as the trainer's evaluation does, and prints the success rate and the mean final
-distance to the goal (metres for Fetch, wrong bits for bit flipping). Episodes are played one after another in one
-env seeded with ``--seed``, so a video shows them in order.
+deterministic test episodes as the trainer's evaluation does, and prints the success rate, the mean final
+distance to the goal (metres for Fetch, wrong bits for bit flipping) and how far the achieved goal moved (the object
+on Push, Slide and PickAndPlace: a policy that never touches it scores only the episodes that start solved).
+Episodes are played one after another in one env seeded with ``--seed``, so a video shows them in order.
 
 Fetch videos render offscreen through MuJoCo's EGL backend (``MUJOCO_GL=egl``, set here unless you set another);
 MP4 needs the ``video`` extra (``pip install -e ".[video]"``: imageio's ffmpeg). Bit flipping frames are drawn
@@ -27,6 +28,9 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 VIDEO_SUFFIXES = (".gif", ".mp4")
+# distance unit -> (moved beyond this counts, the unit of the moved distance, the same in words): 1 cm is a fifth of
+# Fetch's 5 cm success radius
+MOVED_AT = {"m": (0.01, "m", "more than 1 cm"), "wrong bits": (0.5, "bits", "at least one bit")}
 
 
 class PlayError(Exception):
@@ -38,6 +42,11 @@ class PlayResult:
     episodes: int
     success_rate: float
     final_distance: float
+    # How far the achieved goal moved from an episode's start to its end (the object on Push, Slide and
+    # PickAndPlace, the gripper on Reach, the bits changed for bit flipping): a policy that never touches the
+    # object scores exactly the episodes that start solved, and this tells it from one that tries.
+    moved: float
+    moved_share: float  # the share of episodes in which it moved more than MOVED_AT
     epoch: int  # epochs the checkpoint had trained
     distance_unit: str  # "m" (Fetch) or "wrong bits" (bit flipping)
     frames: Optional[List[np.ndarray]] = None
@@ -175,17 +184,20 @@ def play(run_dir: Path, episodes: int = 10, seed: int = 0, record: bool = False,
         played = collect_episodes(venv, agent, task, episodes, explore=False)
     finally:
         venv.close()
-    final = [(e.achieved_goal[-1], e.desired_goal[-1]) for e in played]
-    if bit_flipping:
-        distance = float(np.mean([np.sum(np.abs(a - g) > 0.5) for a, g in final]))
-    else:
-        distance = float(np.mean([np.linalg.norm(a - g) for a, g in final]))
+    unit = "wrong bits" if bit_flipping else "m"
+
+    def distance(a: np.ndarray, b: np.ndarray) -> float:
+        return float(np.sum(np.abs(a - b) > 0.5)) if bit_flipping else float(np.linalg.norm(a - b))
+
+    moved = np.array([distance(e.achieved_goal[-1], e.achieved_goal[0]) for e in played])
     return PlayResult(
         episodes=len(played),
         success_rate=float(np.mean([e.success for e in played])),
-        final_distance=distance,
+        final_distance=float(np.mean([distance(e.achieved_goal[-1], e.desired_goal[-1]) for e in played])),
+        moved=float(moved.mean()),
+        moved_share=float(np.mean(moved > MOVED_AT[unit][0])),
         epoch=int(state["epoch"]),
-        distance_unit="wrong bits" if bit_flipping else "m",
+        distance_unit=unit,
         frames=recorder.frames if recorder is not None else None,
     )
 
@@ -225,6 +237,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     print(f"{args.run_dir}: checkpoint after epoch {result.epoch}, {result.episodes} test episodes (seed {args.seed})")
     print(f"success rate: {result.success_rate:.3f}")
     print(f"mean final distance to goal: {result.final_distance:.4f} {result.distance_unit}")
+    _, unit, beyond = MOVED_AT[result.distance_unit]
+    print(f"achieved goal moved from start to end: {result.moved:.4f} {unit} on average, {beyond} in "
+          f"{result.moved_share:.0%} of episodes")
     if args.video is not None:
         write_video(result.frames, args.video, args.fps)
         print(f"video: {args.video} ({len(result.frames)} frames)")

@@ -63,11 +63,15 @@ def test_success_rate_and_distance_match_a_direct_evaluation(bit_flip_run):
     assert 0.0 < result.success_rate < 1.0  # a half-trained policy: the comparison means something
     wrong_bits = np.mean([np.sum(e.achieved_goal[-1] != e.desired_goal[-1]) for e in played])
     assert result.final_distance == pytest.approx(wrong_bits)
+    flipped = np.array([np.sum(e.achieved_goal[-1] != e.achieved_goal[0]) for e in played])
+    assert result.moved == pytest.approx(flipped.mean()) and result.moved > 0
+    assert result.moved_share == np.mean(flipped >= 1)
     assert result.epoch == 3 and result.distance_unit == "wrong bits"
     cli = run_play([bit_flip_run, "--episodes", 40, "--seed", 5], cwd=bit_flip_run)
     assert cli.returncode == 0, cli.stderr
     assert f"success rate: {result.success_rate:.3f}" in cli.stdout
     assert "checkpoint after epoch 3" in cli.stdout
+    assert f"{result.moved:.4f} bits on average, at least one bit in {result.moved_share:.0%} of" in cli.stdout
 
 
 @pytest.mark.parametrize("suffix", [".gif", ".mp4"])
@@ -76,6 +80,7 @@ def test_fetch_video_has_every_frame_and_they_are_not_blank(reach_run, tmp_path,
     result = run_play([reach_run, "--episodes", 2, "--video", video, "--size", 96], cwd=tmp_path)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "success rate:" in result.stdout and f"video: {video} (102 frames)" in result.stdout
+    assert "m on average, more than 1 cm in 100% of episodes" in result.stdout  # Reach's gripper moves every time
     frames = np.asarray(imageio.mimread(video))[..., :3]
     assert frames.shape == (102, 96, 96, 3)  # 2 episodes x (the reset + 50 steps)
     assert 20 < frames.mean() < 235 and frames.std() > 20  # a rendered scene, not a black or white image
