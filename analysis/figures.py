@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 
+from analysis.runs import variant_pairs  # noqa: E402
 from analysis.stats import bootstrap_mean_ci  # noqa: E402
 
 X_LABELS = {"env_steps": "environment steps (all workers)", "epoch": "epoch"}
@@ -67,7 +68,6 @@ KEY_PREFIXES = {  # "key=value" -> "PREFIX value"
     "buffer.original_goal": "original goals: ",
     "noise.parameterization": "OU: ",
 }
-_PAIR_SPLIT = re.compile(r", (?=[\w.]+=)")
 
 
 def load_labels(path: Optional[Path]) -> Dict[str, str]:
@@ -122,8 +122,7 @@ def variant_display(variant: str, labels: Mapping[str, str] = ()) -> str:
         if algo in ALGO_NAMES and buffer in BUFFER_SUFFIX:
             return ALGO_NAMES[algo] + BUFFER_SUFFIX[buffer]
         return variant
-    pairs = [part.partition("=") for part in _PAIR_SPLIT.split(variant)]
-    pairs = [(key, value) for key, _, value in pairs]
+    pairs = variant_pairs(variant)
     keys = [key for key, _ in pairs]
     parts: List[str] = []
     for key, value in pairs:
@@ -283,7 +282,9 @@ def _note_coinciding(ax, groups: List[List[str]], names: Mapping[str, str], what
 def save(fig, out_stem: Path) -> List[Path]:
     paths = [out_stem.with_suffix(".png"), out_stem.with_suffix(".pdf")]
     for path in paths:
-        fig.savefig(path, dpi=DPI)
+        # No creation date in the PDF: the same runs give the same bytes, so a committed report changes only
+        # where its content does.
+        fig.savefig(path, dpi=DPI, metadata={"CreationDate": None} if path.suffix == ".pdf" else None)
     plt.close(fig)
     return paths
 
@@ -316,6 +317,26 @@ def seeds_text(counts: Sequence[int]) -> str:
     return f"n = {low}" if low == high else f"n = {low}–{high}"
 
 
+def env_panels(n_envs: int, legend_labels: Sequence[str], ylabel: str):
+    """A figure with a panel per env (up to 3 a row, one shared success axis labelled ``ylabel`` on the left;
+    spare panels hidden) and room for a legend of ``legend_labels`` below: (figure, the envs' axes in order, the
+    legend plan)."""
+    n_cols = min(3, n_envs)
+    n_rows = int(np.ceil(n_envs / n_cols))
+    legend = LegendPlan(legend_labels, (5.2 if n_cols == 1 else 4.4) * n_cols)
+    fig, axes = plt.subplots(n_rows, n_cols, squeeze=False, layout="constrained", sharey=True,
+                             figsize=(legend.width, 3.4 * n_rows + 0.9 + legend.extra_height))
+    for index in range(n_envs, n_rows * n_cols):
+        axes[index // n_cols][index % n_cols].axis("off")
+    panels = [axes[index // n_cols][index % n_cols] for index in range(n_envs)]
+    for index, ax in enumerate(panels):
+        ax.set_ylim(-0.03, 1.03)
+        ax.grid(alpha=0.3)
+        if index % n_cols == 0:
+            ax.set_ylabel(ylabel)
+    return fig, panels, legend
+
+
 def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth: int = 1,
                          labels: Mapping[str, str] = (), order: Optional[Sequence[str]] = None,
                          styles: Optional[Dict[str, dict]] = None) -> List[Path]:
@@ -330,15 +351,10 @@ def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth
     present = [v for v in order if any((env, v) in curves for env in envs)]
     names = display_names(present, labels)
     seeds = {v: [curves[(e, v)]["success"].shape[0] for e in envs if (e, v) in curves] for v in present}
-    n_cols = min(3, len(envs))
-    n_rows = int(np.ceil(len(envs) / n_cols))
-    panel_width = 5.2 if n_cols == 1 else 4.4
-    legend = LegendPlan([f"{names[v]} ({seeds_text(seeds[v])})" for v in present], panel_width * n_cols)
-    fig, axes = plt.subplots(n_rows, n_cols, squeeze=False, layout="constrained", sharey=True,
-                             figsize=(legend.width, 3.4 * n_rows + 0.9 + legend.extra_height))
+    fig, panels, legend = env_panels(len(envs), [f"{names[v]} ({seeds_text(seeds[v])})" for v in present],
+                                     "test success rate")
     drew_runs = drew_band = False
-    for index, env in enumerate(envs):
-        ax = axes[index // n_cols][index % n_cols]
+    for env, ax in zip(envs, panels):
         centres = {}
         for position, variant in enumerate(present):
             if (env, variant) not in curves:
@@ -361,12 +377,6 @@ def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth
         ax.set_title(env_display(env, labels))
         _note_coinciding(ax, coinciding(centres), names)
         format_x_axis(ax, x)
-        if index % n_cols == 0:
-            ax.set_ylabel("test success rate")
-        ax.set_ylim(-0.03, 1.03)
-        ax.grid(alpha=0.3)
-    for index in range(len(envs), n_rows * n_cols):
-        axes[index // n_cols][index % n_cols].axis("off")
     legend.draw(fig, [_handle(styles[v]) for v in present])
     _title(fig, *learning_curve_title(band, smooth, drew_runs, drew_band,
                                       all(max(n) == 1 for n in seeds.values())))
@@ -556,6 +566,69 @@ def plot_sample_efficiency(efficiency: Mapping[str, dict], out_stem: Path, order
     legend.draw(fig, [_handle(styles[v]) for v in present])
     _title(fig, "Sample efficiency: IQM of test success over envs and seeds", subtitle)
     return save(fig, out_stem)
+
+
+AXIS_NAMES = {"env.n_bits": "number of bits n", "k": "k (relabelled goals per original goal)"}
+
+
+def axis_name(key: str) -> str:
+    """The x-axis label of a figure against a config key."""
+    return AXIS_NAMES.get(key, KEY_NAMES.get(key, key))
+
+
+def uses_log_axis(values: Sequence[float]) -> bool:
+    """A log2 axis where the values are positive and span a factor of 16 or more (k = 1, 2, 4, 8, 16), so that
+    small values do not crowd together; a linear one otherwise (bits 5 to 50)."""
+    values = np.asarray(values, float)
+    return bool(values.size) and values.min() > 0 and values.max() / values.min() >= 16
+
+
+def plot_final_against(frame, key: str, out_stem: Path, band: str, labels: Mapping[str, str] = ()) -> List[Path]:
+    """Final success against a numeric config key (tables.final_against's frame), a panel per env and a line per
+    series: the median with its 25-75% band (``band="iqr"``) or the mean with its 95% bootstrap CI (``"ci"``) over
+    seeds, and every run's final success as a dot (shifted a little sideways so that equal ones stay visible)."""
+    envs = sorted(set(frame.env), key=natural_sort_key)
+    order = list(dict.fromkeys(frame.series))
+    styles = variant_styles(order)
+    names = display_names(order, labels)
+    seeds = {s: frame[frame.series == s].seeds.tolist() for s in order}
+    fig, panels, legend = env_panels(len(envs), [f"{names[s]} ({seeds_text(seeds[s])})" for s in order],
+                                     "final test success rate")
+    log = uses_log_axis(frame.value)
+    centre, low, high = ("median", "q25", "q75") if band == "iqr" else ("mean", "ci_low", "ci_high")
+    for env, ax in zip(envs, panels):
+        lines = {}
+        for position, series in enumerate(order):
+            rows = frame[(frame.env == env) & (frame.series == series)]
+            if rows.empty:
+                continue
+            style, xs = styles[series], rows.value.to_numpy(float)
+            ax.fill_between(xs, rows[low].fillna(rows[centre]), rows[high].fillna(rows[centre]),
+                            color=style["color"], alpha=0.18, lw=0)
+            ax.plot(xs, rows[centre], lw=2, color=style["color"], linestyle=style["linestyle"],
+                    marker=style["marker"], markersize=5)
+            shift = (position - (len(order) - 1) / 2) * 0.015  # in axis fractions: dots of each series side by side
+            for x, finals in zip(xs, rows.finals):
+                scores = [float(v) for v in str(finals).split(";")]
+                at = x * 2 ** (shift * 8) if log else x + shift * (xs.max() - xs.min() or 1.0)
+                ax.plot([at] * len(scores), scores, linestyle="none", marker=style["marker"], markersize=3.5,
+                        color=style["color"], alpha=0.5)
+            lines[series] = (xs, rows[centre].to_numpy(float))
+        ax.set_title(env_display(env, labels))
+        _note_coinciding(ax, coinciding(lines), names, what="lines")
+        values = sorted(set(frame[frame.env == env].value))
+        if log:
+            ax.set_xscale("log", base=2)
+        ax.set_xticks(values, [f"{v:g}" for v in values])
+        ax.set_xlabel(axis_name(key))
+    legend.draw(fig, [_handle(styles[s]) for s in order])
+    _title(fig, f"Final success against {axis_name(key)}", final_against_subtitle(band))
+    return save(fig, out_stem)
+
+
+def final_against_subtitle(band: str) -> str:
+    """What the figure against a key draws (also its caption in the report)."""
+    return f"line: {CENTRE_NAMES[band]} over seeds; band: {BAND_NAMES[band]}; dots: each run"
 
 
 def learning_curve_caption(curves: dict, band: str, smooth: int = 1) -> str:

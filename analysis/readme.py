@@ -15,6 +15,7 @@ FIGURE_TITLES = {
     "probability_of_improvement": "Probability of improvement",
     "sample_efficiency": "Sample efficiency",
 }
+VS_PREFIX = "final_vs_"  # report.vs_stem: the figure and tables of --vs KEY
 FILE_NOTES = {
     "runs.csv": "every run × evaluation with its config, variant, status and folder",
     "results.csv": "per env × variant: seeds, final success (mean ± std, IQM with CI), steps to 50/75/95%",
@@ -45,7 +46,9 @@ def display_table(shown, labels: Mapping[str, str] = ()) -> str:
 
 
 def command_text(inputs: Sequence[Path], x: str, band: str, last: Optional[int], smooth: int,
-                 labels_path: Optional[Path], reps: int, default_reps: int) -> str:
+                 labels_path: Optional[Path], reps: int, default_reps: int, vs: Sequence[str] = ()) -> str:
+    """The command that writes this report again (options left at their defaults are not repeated, but --x and
+    --band are always said)."""
     parts = ["python -m analysis", *map(str, inputs), f"--x {x}", f"--band {band}"]
     if last is not None:
         parts.append(f"--last {last}")
@@ -55,20 +58,30 @@ def command_text(inputs: Sequence[Path], x: str, band: str, last: Optional[int],
         parts.append(f"--labels {labels_path}")
     if reps != default_reps:
         parts.append(f"--bootstrap-reps {reps}")
+    parts += [f"--vs {key}" for key in vs]
     return " ".join(parts)
+
+
+def figure_title(stem: str) -> str:
+    if stem.startswith(VS_PREFIX):
+        return f"Final success against {stem[len(VS_PREFIX):]}"
+    return FIGURE_TITLES.get(stem, stem)
 
 
 def _figure(stem: str, caption: str, out: Path) -> list:
     if not (out / f"{stem}.png").exists():
         return []
-    return [f"### {FIGURE_TITLES[stem]}", "", f"![{FIGURE_TITLES[stem]}]({stem}.png)", "",
+    return [f"### {figure_title(stem)}", "", f"![{figure_title(stem)}]({stem}.png)", "",
             f"*{caption}* ([PDF]({stem}.pdf))", ""]
 
 
 def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], env_names: Mapping[str, str],
                 variant_names: Mapping[str, str], seeds: Mapping[str, str], final: str, curve_caption: str,
                 aggregate: Optional[AggregateFiles], results_markdown: Optional[str],
-                written: Sequence[Path]) -> str:
+                written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "") -> str:
+    """``against``: each --vs key's table in Markdown (its figure is in ``out``)."""
+    from analysis.report import vs_stem
+
     left_out: Dict[str, int] = {}
     for run in run_set.excluded:
         left_out[run.status] = left_out.get(run.status, 0) + 1
@@ -103,9 +116,13 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                           + "; ".join(aggregate.subtitle.splitlines()) + ".", ""]
                 for stem, caption in aggregate.figures.items():
                     lines += _figure(stem, caption, out)
+        for key in against:
+            lines += _figure(vs_stem(key), f"Final success against {key}: {against_caption}", out)
         lines += ["## Tables", ""]
         if results_markdown:
             lines += ["### Results per env ([results.md](results.md), with display names)", "", results_markdown, ""]
+        for key, markdown in dict(against).items():
+            lines += [f"### Final success against {key} ({vs_stem(key)}.md)", "", markdown, ""]
         if aggregate is not None and aggregate.metrics_markdown:
             lines += ["### Aggregate metrics over envs (aggregate_metrics.md)", "", aggregate.metrics_markdown, ""]
         if aggregate is not None and aggregate.improvement_markdown:
@@ -117,8 +134,11 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
         if path.suffix in (".png", ".pdf"):
             if path.suffix == ".png":
                 lines.append(f"- [{path.name}]({path.name}), [{path.stem}.pdf]({path.stem}.pdf): "
-                             f"{FIGURE_TITLES.get(path.stem, path.stem).lower()}")
+                             f"{figure_title(path.stem).lower()}")
             continue
         note = f": {FILE_NOTES[path.name]}" if path.name in FILE_NOTES else ""
+        if path.stem.startswith(VS_PREFIX):
+            note = (": per env × series × value: seeds, mean, std, median, quartiles, 95% CI, each run's final"
+                    if path.suffix == ".csv" else ": a row per value, a column per series (display names)")
         lines.append(f"- [{path.name}]({path.name}){note}")
     return "\n".join(lines) + "\n"

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from analysis.figures import BAND_LABELS, X_LABELS, plot_learning_curves
 from analysis.runs import RunSet, load_runs, long_table, variant_keys
@@ -31,6 +31,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument("--last", type=int, default=None,
                         help=f"final success = mean of each run's last N evaluations (the HGR authors' measure; "
                              f"all of them where a run has fewer); default: its last {FINAL_PERCENT}%% (at least one)")
+    parser.add_argument("--vs", action="append", default=[], metavar="KEY",
+                        help="also draw and tabulate final success against KEY, a numeric key that tells variants "
+                             "apart (env.n_bits: the HER paper's bit-flipping figure; k); repeatable")
     add_figure_arguments(parser)
     args = parser.parse_args(argv)
     if args.last is not None and args.last < 1:
@@ -74,10 +77,49 @@ def add_figure_arguments(parser: argparse.ArgumentParser) -> None:
                              "rliable's)")
 
 
+def check_vs_keys(run_set: RunSet, keys: Sequence[str]) -> Optional[str]:
+    """Why a --vs key cannot be drawn (not a key that tells the included runs' variants apart, or not numeric),
+    or None when every one can."""
+    told_apart = variant_keys(run_set.included)
+    for key in keys:
+        if key not in told_apart:
+            allowed = ", ".join(told_apart) if told_apart else "none: nothing but env and seed varies"
+            return f"--vs {key}: not a key that tells these runs' variants apart; those keys are: {allowed}"
+        values = sorted({str(run.config.get(key)) for run in run_set.included})
+        try:
+            [float(v) for v in values]
+        except ValueError:
+            return f"--vs {key}: its values ({', '.join(values)}) are not all numbers; --vs needs a numeric key"
+    return None
+
+
+def vs_stem(key: str) -> str:
+    """The file name stem of the figure and tables against ``key`` (no dots: they would read as a suffix)."""
+    return "final_vs_" + key.replace(".", "_")
+
+
+def write_final_against(included, key: str, out: Path, band: str, last: Optional[int], names) -> Tuple[List[Path], str]:
+    """The figure and tables of final success against ``key``: their paths, and the table in Markdown."""
+    from analysis import figures
+    from analysis.tables import final_against, final_against_display
+
+    frame = final_against(included, key, last)
+    stem = out / vs_stem(key)
+    frame.to_csv(stem.with_suffix(".csv"), index=False)
+    shown = final_against_display(frame, figures.axis_name(key), figures.display_names(list(frame.series), names),
+                                  {e: figures.env_display(str(e), names) for e in set(frame.env)})
+    markdown = to_markdown(shown)
+    stem.with_suffix(".md").write_text(markdown)
+    written = figures.plot_final_against(frame, key, stem, band, labels=names)
+    return written + [stem.with_suffix(".csv"), stem.with_suffix(".md")], markdown
+
+
 def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[int], inputs: Sequence[Path],
-                 smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0) -> List[Path]:
+                 smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0,
+                 vs: Sequence[str] = ()) -> List[Path]:
     """Write the report folder; returns the files written. ``labels``: a --labels path or a mapping of display
-    names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS)."""
+    names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS); ``vs``: keys to draw
+    final success against (checked first with :func:`check_vs_keys`)."""
     from collections.abc import Mapping
 
     from analysis import figures
@@ -97,6 +139,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
     included = table[table.status == "completed"]
     results = improvement = aggregate = None
     order: List[str] = []
+    against: Dict[str, str] = {}  # --vs key -> its table in Markdown
     curve_caption = ""
     if not included.empty:
         order = variant_order(included)
@@ -119,8 +162,12 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
             written += [out / "probability_of_improvement.csv", out / "probability_of_improvement.md"]
         aggregate = write_aggregates(included, out, last, order, styles, names, reps=reps, seed=seed)
         written += aggregate.written
+        for key in vs:
+            files, against[key] = write_final_against(included, key, out, band, last, names)
+            written += files
     summary = out / "summary.md"
-    summary.write_text(summary_text(run_set, inputs, x, band, last, results, written + [summary]))
+    command = command_text(inputs, x, band, last, smooth, labels_path, reps, DEFAULT_REPS, vs)
+    summary.write_text(summary_text(run_set, command, x, band, last, results, written + [summary]))
     written.append(summary)
 
     readme = out / "README.md"
@@ -128,11 +175,11 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
     seeds = {v: figures.seeds_text([len(set(g.folder)) for _, g in included[included.variant == v].groupby("env")])
              .removeprefix("n = ") for v in order}
     readme.write_text(readme_text(
-        out, command_text(inputs, x, band, last, smooth, labels_path, reps, DEFAULT_REPS), run_set,
+        out, command, run_set,
         variant_keys(run_set.included or run_set.runs), {e: figures.env_display(e, names) for e in envs},
         figures.display_names(order, names), seeds, final_description(last), curve_caption, aggregate,
         display_table(display_results(results, last), names) if results is not None else None,
-        written + [readme]))
+        written + [readme], against=against, against_caption=figures.final_against_subtitle(band)))
     written.append(readme)
     return written
 
@@ -145,12 +192,10 @@ def final_description(last: Optional[int]) -> str:
     return f"the mean of the last {last} evaluations of each run (all of them where a run has fewer)"
 
 
-def summary_text(run_set, inputs, x, band, last, results, written) -> str:
+def summary_text(run_set, command, x, band, last, results, written) -> str:
     """summary.md: the command, what was counted and how, warnings, every run left out or dropped with why, the
     results table and the files written."""
     keys = variant_keys(run_set.included or run_set.runs)
-    command = "python -m analysis " + " ".join(map(str, inputs)) + f" --x {x} --band {band}"
-    command += f" --last {last}" if last is not None else ""
     lines = ["# herlab report", "", f"Command: `{command}`", ""]
     lines.append(f"Runs found: {len(run_set.runs)}; included (completed): {len(run_set.included)}; "
                  f"not included: {len(run_set.excluded)}; duplicates counted once: {len(run_set.duplicates)}.")
@@ -202,10 +247,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"analysis: no run folders (with run.json, .hydra/config.yaml, or config.yaml beside metrics.csv) "
               f"under {', '.join(map(str, args.paths))}", file=sys.stderr)
         return 2
+    problem = check_vs_keys(run_set, args.vs)
+    if problem:
+        print(f"analysis: {problem}", file=sys.stderr)
+        return 2
     out = args.out or args.paths[0] / "report"
     try:
         written = write_report(run_set, out, args.x, args.band, args.last, args.paths, smooth=args.smooth,
-                               labels=args.labels, reps=args.bootstrap_reps)
+                               labels=args.labels, reps=args.bootstrap_reps, vs=args.vs)
     except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
         print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
         return 2

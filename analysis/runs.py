@@ -373,6 +373,17 @@ def variant_label(config: Dict[str, object], keys: Sequence[str]) -> str:
     return ", ".join(f"{k}={config.get(k)}" for k in keys)
 
 
+_PAIR_SPLIT = re.compile(r", (?=[\w.]+=)")
+
+
+def variant_pairs(variant: str) -> List[Tuple[str, str]]:
+    """A :func:`variant_label` back as (key, value) pairs: "buffer=her, k=4" -> [("buffer", "her"), ("k", "4")];
+    a value may hold ", " itself (``[256, 256]``). The "algo+buffer" label of runs where nothing varies has none."""
+    if "=" not in variant:
+        return []
+    return [(key, value) for key, _, value in (part.partition("=") for part in _PAIR_SPLIT.split(variant))]
+
+
 def value_sort_key(value) -> tuple:
     """Sorts config values as a reader expects: numbers by value (k=2 before k=16, also when written as text),
     then text naturally (``[64, 64]`` before ``[256, 256]``), then None."""

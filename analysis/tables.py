@@ -12,8 +12,9 @@ from typing import Dict, List, Optional
 import numpy as np
 import pandas as pd
 
-from analysis.runs import value_sort_key
+from analysis.runs import value_sort_key, variant_pairs
 from analysis.stats import (
+    bootstrap_mean_ci,
     final_score,
     final_window,
     final_window_label,
@@ -124,6 +125,57 @@ def results_table(table: pd.DataFrame, last: Optional[int] = None, seed: int = 0
             row.update({f"steps_to_{int(t * 100)}": None for t in THRESHOLDS})
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def series_label(variant: str, key: str, algo=None, buffer=None) -> str:
+    """The variant without its ``key`` part: a line of :func:`final_against`. Where nothing else varies, the
+    "algo+buffer" label of the runs."""
+    rest = [f"{k}={v}" for k, v in variant_pairs(variant) if k != key]
+    return ", ".join(rest) if rest else f"{algo}+{buffer}"
+
+
+def final_against(table: pd.DataFrame, key: str, last: Optional[int] = None) -> pd.DataFrame:
+    """Final success against a numeric variant key (the HER paper's success against the number of bits, or
+    against k): one row per env x series x value of ``key``, where a series is the variant without its ``key``
+    part (:func:`series_label`). Columns: env, series, value, seeds, mean, std, median, q25, q75, ci_low and
+    ci_high (the 95% percentile bootstrap CI of the mean over seeds; NaN for one seed), and finals (each run's
+    final success, see :func:`run_finals`, in seed order, ";"-joined). Rows come envs alphabetically, series in
+    the order of their first variant, values ascending."""
+    finals = run_finals(table, last)
+    per_run = table.drop_duplicates("folder").set_index("folder")
+    finals["value"] = [float(per_run.at[f, key]) for f in finals.folder]
+    finals["series"] = [series_label(v, key, per_run.at[f, "algo"], per_run.at[f, "buffer"])
+                        for v, f in zip(finals.variant, finals.folder)]
+    series_rank = {s: i for i, s in enumerate(dict.fromkeys(finals.series))}
+    rows = []
+    for (env, series, value), runs in finals.groupby(["env", "series", "value"], sort=False):
+        runs = runs.sort_values("seed", key=lambda seeds: seeds.map(value_sort_key))
+        scores = runs.final.to_numpy(float)
+        one = len(scores) == 1
+        low, high = (float("nan"),) * 2 if one else (float(b[0]) for b in bootstrap_mean_ci(scores[:, None]))
+        rows.append({"env": env, "series": series, "value": value, "seeds": len(scores), "mean": scores.mean(),
+                     "std": float("nan") if one else scores.std(ddof=1), "median": float(np.median(scores)),
+                     "q25": float(np.percentile(scores, 25)), "q75": float(np.percentile(scores, 75)),
+                     "ci_low": low, "ci_high": high, "finals": ";".join(f"{x:.6g}" for x in scores)})
+    frame = pd.DataFrame(rows, columns=["env", "series", "value", "seeds", "mean", "std", "median", "q25", "q75",
+                                        "ci_low", "ci_high", "finals"])
+    order = frame.assign(_s=frame.series.map(series_rank), _e=frame.env.astype(str))
+    return frame.loc[order.sort_values(["_e", "_s", "value"]).index].reset_index(drop=True)
+
+
+def final_against_display(frame: pd.DataFrame, key_name: str, series_names, env_names) -> pd.DataFrame:
+    """:func:`final_against` as one printable table: a row per value, a column per (env, series) with final
+    success mean ± std over seeds ("—" where that series has no run at that value). ``series_names`` and
+    ``env_names`` map raw names to display text; the env is named in the headers only when there are several."""
+    envs = list(dict.fromkeys(frame.env))
+    columns = list(dict.fromkeys(zip(frame.env, frame.series)))
+    values = sorted(set(frame.value))
+    cells = {(r.env, r.series, r.value): _mean_std(r.mean, r.std, r.seeds) for r in frame.itertuples()}
+    out = {key_name: [f"{v:g}" for v in values]}
+    for env, series in columns:
+        header = series_names[series] if len(envs) == 1 else f"{env_names[env]}: {series_names[series]}"
+        out[f"{header} (final success, mean ± std)"] = [cells.get((env, series, v), "—") for v in values]
+    return pd.DataFrame(out)
 
 
 def final_scores(table: pd.DataFrame, last: Optional[int] = None) -> Dict[tuple, np.ndarray]:

@@ -11,8 +11,10 @@ import pytest
 from matplotlib.image import imread
 
 from analysis import aggregate, figures
+from analysis.figures import plot_final_against, uses_log_axis
 from analysis.report import add_figure_arguments, write_report
-from analysis.runs import load_runs
+from analysis.runs import load_runs, long_table
+from analysis.tables import final_against
 
 from test_analysis import make_run
 
@@ -312,3 +314,17 @@ def test_report_with_no_completed_run_has_a_readme_and_no_figures(tmp_path):
     write_report(load_runs([tmp_path / "sweep"]), out, "env_steps", "iqr", None, [tmp_path / "sweep"], reps=REPS)
     assert "nothing to draw" in (out / "README.md").read_text()
     assert not list(out.glob("*.png"))
+
+
+def test_final_against_a_key_is_drawn_on_a_log_axis_only_for_wide_positive_ranges(tmp_path):
+    assert uses_log_axis([1, 2, 4, 8, 16]) and not uses_log_axis([5, 10, 20, 30, 40, 50])
+    assert not uses_log_axis([0, 4, 16]) and not uses_log_axis([])
+    for k in (1, 4, 16):
+        for seed in range(3):
+            make_run(tmp_path / "sweep", f"k={k},seed={seed}", [0.0, 0.05 * k + 0.02 * seed], k=k, seed=seed)
+    frame = final_against(long_table(load_runs([tmp_path / "sweep"])), "k")
+    for band in ("iqr", "ci"):
+        written = plot_final_against(frame, "k", tmp_path / f"vs_{band}", band)
+        assert [p.suffix for p in written] == [".png", ".pdf"] and _not_blank(written[0])
+    again = plot_final_against(frame, "k", tmp_path / "again", "ci")
+    assert [p.read_bytes() for p in again] == [p.read_bytes() for p in written]  # no date inside: same bytes

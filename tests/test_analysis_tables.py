@@ -19,7 +19,7 @@ import pytest
 from analysis.report import main as analysis_main
 from analysis.runs import load_runs, long_table
 from analysis.stats import final_score, final_window, summarize_scores
-from analysis.tables import improvement_table, variant_order
+from analysis.tables import final_against, final_against_display, improvement_table, variant_order
 
 from conftest import REPO
 from test_analysis import make_run
@@ -292,3 +292,67 @@ def test_exit_codes_of_python_m_analysis(tmp_path):
 
     (tmp_path / "empty").mkdir()
     assert analysis(tmp_path / "empty").returncode == 2  # nothing found
+
+
+# -- 9. final success against a numeric key (--vs) ------------------------------------------------------------------
+
+
+def k_sweep(root):
+    """HER at k = 1, 4, 16 and plain replay at k = 1, 4 (no k = 16 run), 2 seeds each, known last evaluations."""
+    finals = {("her", 1): [0.2, 0.4], ("her", 4): [0.6, 0.8], ("her", 16): [1.0, 0.9],
+              ("uniform", 1): [0.0, 0.1], ("uniform", 4): [0.1, 0.1]}
+    for (buffer, k), values in finals.items():
+        for seed, final in enumerate(values):
+            make_run(root, f"buffer={buffer},k={k},seed={seed}", [0.0, 0.5 * final, final], buffer=buffer, k=k,
+                     seed=seed)
+    return finals
+
+
+def test_final_against_a_numeric_key_by_hand(tmp_path):
+    finals = k_sweep(tmp_path)
+    table = long_table(load_runs([tmp_path]))
+    frame = final_against(table, "k", last=1)
+    assert list(zip(frame.series, frame.value)) == [("buffer=her", 1), ("buffer=her", 4), ("buffer=her", 16),
+                                                    ("buffer=uniform", 1), ("buffer=uniform", 4)]
+    for row in frame.itertuples():
+        values = np.array(finals[(row.series.removeprefix("buffer="), int(row.value))])
+        assert row.seeds == 2 and row.finals == ";".join(f"{v:g}" for v in values)
+        assert row.mean == pytest.approx(values.mean()) and row.std == pytest.approx(values.std(ddof=1))
+        assert row.median == pytest.approx(np.median(values))
+        assert values.min() - 1e-12 <= row.ci_low <= row.mean <= row.ci_high <= values.max() + 1e-12
+    shown = final_against_display(frame, "k", {"buffer=her": "HER", "buffer=uniform": "plain"}, {"fetch_push": "Push"})
+    assert shown.k.tolist() == ["1", "4", "16"]
+    assert shown["HER (final success, mean ± std)"].tolist() == ["0.300 ± 0.141", "0.700 ± 0.141", "0.950 ± 0.071"]
+    assert shown["plain (final success, mean ± std)"].tolist() == ["0.050 ± 0.071", "0.100 ± 0.000", "—"]
+
+
+def test_final_against_the_only_varying_key_names_the_runs_algorithm(tmp_path):
+    for k, final in ((2, 0.5), (8, 0.9)):
+        make_run(tmp_path, f"k={k}", [0.0, final], k=k)
+    frame = final_against(long_table(load_runs([tmp_path])), "k")
+    assert frame.series.tolist() == ["ddpg+her", "ddpg+her"] and frame.seeds.tolist() == [1, 1]
+    assert frame["mean"].tolist() == [0.5, 0.9] and frame["std"].isna().all() and frame.ci_low.isna().all()
+
+
+def test_vs_writes_its_figure_and_tables_and_the_readme_shows_them(tmp_path):
+    k_sweep(tmp_path / "sweep")
+    code, *_ = report(tmp_path / "sweep", "--vs", "k", "--last", "1", "--bootstrap-reps", "200", out=tmp_path / "r")
+    assert code == 0
+    out = tmp_path / "r"
+    for suffix in (".png", ".pdf", ".csv", ".md"):
+        assert (out / f"final_vs_k{suffix}").stat().st_size > 100
+    readme = (out / "README.md").read_text()
+    assert "--vs k" in readme and "(final_vs_k.png)" in readme and "### Final success against k" in readme
+    assert "| 16 | 0.950 ± 0.071 | — |" in readme
+    assert "--vs k" in (out / "summary.md").read_text()
+
+
+@pytest.mark.parametrize("key, says", [
+    ("buffer", "--vs buffer: its values (her, uniform) are not all numbers"),
+    ("noise", "--vs noise: not a key that tells these runs' variants apart; those keys are: buffer, k"),
+])
+def test_vs_refuses_a_key_it_cannot_draw_before_writing_anything(tmp_path, capsys, key, says):
+    k_sweep(tmp_path / "sweep")
+    assert analysis_main([str(tmp_path / "sweep"), "--out", str(tmp_path / "r"), "--vs", key]) == 2
+    assert says in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
