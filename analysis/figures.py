@@ -105,6 +105,8 @@ def _value_text(key: str, value: str) -> str:
         return NOISE_NAMES.get(value, value)
     if key == "env.n_bits":
         return f"{value} bits"
+    if key == "env.fixed_goal" and value in ("True", "False"):  # the single_goal preset against bitflip
+        return "one goal" if value == "True" else "random goals"
     if key in KEY_PREFIXES:
         return KEY_PREFIXES[key] + value
     name = KEY_NAMES.get(key, key.split(".")[-1].replace("_", " "))

@@ -170,6 +170,8 @@ def test_display_names_of_envs_and_variants():
     assert figures.variant_display("strategy=future") == "strategy: future"
     assert figures.variant_display("noise=ou, algo=td3") == "OU noise, TD3"
     assert figures.variant_display("env.n_bits=20, buffer=her") == "20 bits, HER"
+    assert figures.variant_display("buffer=her, env.fixed_goal=True") == "HER, one goal"
+    assert figures.variant_display("buffer=uniform, env.fixed_goal=False") == "no HER (uniform replay), random goals"
     assert figures.variant_display("algo.gamma=0.95") == "γ = 0.95"
     assert figures.variant_display("buffer=her", {"buffer=her": "ours"}) == "ours"  # a whole label
     assert figures.variant_display("buffer=her, k=4", {"k=4": "four goals"}) == "HER, four goals"  # a part
