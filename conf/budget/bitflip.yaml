@@ -5,7 +5,8 @@
 # budget.workers=1 budget.episodes_per_cycle=16 budget.eval_episodes=80 (steps on 128 transitions).
 # Epochs: the paper does not state them for its bit-flipping figure. 50 here, because 50 bits is the slowest n: a
 # DQN + HER run on 50 bits (seed 0) stays at 0.00 test success through epoch 11, reaches 0.93 at epoch 35 and 1.00
-# at epoch 40 (results/bitflip_probe/README.md); 10 epochs, this budget's earlier length, leave 40 and 50 bits at 0.00.
+# at epoch 40 (results/bitflip_probe/README.md); 10 epochs, this budget's earlier length, leave 50 bits at 0.00 and
+# 40 bits at 0.28-0.39 (results/bitflip: all 36 runs of the preset at 50 epochs, HER 1.00 at every n).
 epochs: 50
 cycles: 50
 episodes_per_cycle: 2

@@ -5,18 +5,7 @@ hydra:
     dir: /work/campaign/bitflip_paper
     subdir: ${herlab_run_name:${hydra.job.override_dirname},${seed}}
   launcher:
-    _target_: hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher
-    n_jobs: 2
-    backend: null
-    prefer: processes
-    require: null
-    verbose: 0
-    timeout: null
-    pre_dispatch: 2*n_jobs
-    batch_size: auto
-    temp_folder: null
-    max_nbytes: null
-    mmap_mode: r
+    _target_: hydra._internal.core_plugins.basic_launcher.BasicLauncher
   sweeper:
     _target_: hydra._internal.core_plugins.basic_sweeper.BasicSweeper
     max_batch_size: null
@@ -126,23 +115,22 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra/launcher=joblib
-    - hydra.launcher.n_jobs=2
-    - hydra.job.config.override_dirname.exclude_keys=[seed,sweep,budget.epochs]
+    - hydra.job.config.override_dirname.exclude_keys=[seed,sweep,budget.epochs,torch_threads]
     - hydra.sweep.dir=/work/campaign/bitflip_paper
     task:
     - env.n_bits=30
     - buffer=her
     - seed=0
     - +sweep=bitflip
-    - budget.epochs=5
+    - budget.epochs=50
     - progress=False
+    - torch_threads=1
   job:
     name: herlab
     chdir: null
     override_dirname: buffer=her,env.n_bits=30,progress=False
-    id: herlab_21
-    num: 21
+    id: '3'
+    num: 3
     config_name: config
     env_set: {}
     env_copy: []
@@ -154,6 +142,7 @@ hydra:
         - seed
         - sweep
         - budget.epochs
+        - torch_threads
   runtime:
     version: 1.3.8
     version_base: '1.3'
@@ -186,6 +175,6 @@ hydra:
       hydra/hydra_help: default
       hydra/help: default
       hydra/sweeper: basic
-      hydra/launcher: joblib
+      hydra/launcher: basic
       hydra/output: default
   verbose: false

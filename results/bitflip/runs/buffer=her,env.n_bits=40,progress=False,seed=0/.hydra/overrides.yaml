@@ -2,5 +2,6 @@
 - buffer=her
 - seed=0
 - +sweep=bitflip
-- budget.epochs=5
+- budget.epochs=50
 - progress=False
+- torch_threads=1

@@ -2,5 +2,6 @@
 - buffer=uniform
 - seed=0
 - +sweep=bitflip
-- budget.epochs=5
+- budget.epochs=50
 - progress=False
+- torch_threads=1
