@@ -609,7 +609,7 @@ def plot_final_against(frame, key: str, out_stem: Path, band: str, labels: Mappi
                             color=style["color"], alpha=0.18, lw=0)
             ax.plot(xs, rows[centre], lw=2, color=style["color"], linestyle=style["linestyle"],
                     marker=style["marker"], markersize=5)
-            shift = (position - (len(order) - 1) / 2) * 0.015  # in axis fractions: dots of each series side by side
+            shift = (position - (len(order) - 1) / 2) * 0.015  # of the axis' span: each series' dots side by side
             for x, finals in zip(xs, rows.finals):
                 scores = [float(v) for v in str(finals).split(";")]
                 at = x * 2 ** (shift * 8) if log else x + shift * (xs.max() - xs.min() or 1.0)

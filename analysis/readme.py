@@ -15,7 +15,7 @@ FIGURE_TITLES = {
     "probability_of_improvement": "Probability of improvement",
     "sample_efficiency": "Sample efficiency",
 }
-VS_PREFIX = "final_vs_"  # report.vs_stem: the figure and tables of --vs KEY
+VS_PREFIX = "final_vs_"  # the figure and tables of --vs KEY: see vs_stem
 FILE_NOTES = {
     "runs.csv": "every run × evaluation with its config, variant, status and folder",
     "results.csv": "per env × variant: seeds, final success (mean ± std, IQM with CI), steps to 50/75/95%",
@@ -62,6 +62,11 @@ def command_text(inputs: Sequence[Path], x: str, band: str, last: Optional[int],
     return " ".join(parts)
 
 
+def vs_stem(key: str) -> str:
+    """The file name stem of the figure and tables against ``key`` (no dots: they would read as a suffix)."""
+    return VS_PREFIX + key.replace(".", "_")
+
+
 def figure_title(stem: str) -> str:
     if stem.startswith(VS_PREFIX):
         return f"Final success against {stem[len(VS_PREFIX):]}"
@@ -80,8 +85,6 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                 aggregate: Optional[AggregateFiles], results_markdown: Optional[str],
                 written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "") -> str:
     """``against``: each --vs key's table in Markdown (its figure is in ``out``)."""
-    from analysis.report import vs_stem
-
     left_out: Dict[str, int] = {}
     for run in run_set.excluded:
         left_out[run.status] = left_out.get(run.status, 0) + 1

@@ -93,14 +93,10 @@ def check_vs_keys(run_set: RunSet, keys: Sequence[str]) -> Optional[str]:
     return None
 
 
-def vs_stem(key: str) -> str:
-    """The file name stem of the figure and tables against ``key`` (no dots: they would read as a suffix)."""
-    return "final_vs_" + key.replace(".", "_")
-
-
 def write_final_against(included, key: str, out: Path, band: str, last: Optional[int], names) -> Tuple[List[Path], str]:
     """The figure and tables of final success against ``key``: their paths, and the table in Markdown."""
     from analysis import figures
+    from analysis.readme import vs_stem
     from analysis.tables import final_against, final_against_display
 
     frame = final_against(included, key, last)
