@@ -12,7 +12,7 @@ from typing import Dict, List, Optional
 import numpy as np
 import pandas as pd
 
-from analysis.runs import value_sort_key, variant_pairs
+from analysis.runs import value_sort_key, variant_label, variant_pairs
 from analysis.stats import (
     bootstrap_mean_ci,
     final_score,
@@ -128,10 +128,10 @@ def results_table(table: pd.DataFrame, last: Optional[int] = None, seed: int = 0
 
 
 def series_label(variant: str, key: str, algo=None, buffer=None) -> str:
-    """The variant without its ``key`` part: a line of :func:`final_against`. Where nothing else varies, the
-    "algo+buffer" label of the runs."""
-    rest = [f"{k}={v}" for k, v in variant_pairs(variant) if k != key]
-    return ", ".join(rest) if rest else f"{algo}+{buffer}"
+    """The variant without its ``key`` part (:func:`analysis.runs.variant_label` of the other keys): a line of
+    :func:`final_against`. Where nothing else varies, the "algo+buffer" label of the runs."""
+    rest = {k: v for k, v in variant_pairs(variant) if k != key}
+    return variant_label({"algo": algo, "buffer": buffer, **rest}, list(rest))
 
 
 def final_against(table: pd.DataFrame, key: str, last: Optional[int] = None) -> pd.DataFrame:
@@ -139,8 +139,9 @@ def final_against(table: pd.DataFrame, key: str, last: Optional[int] = None) -> 
     against k): one row per env x series x value of ``key``, where a series is the variant without its ``key``
     part (:func:`series_label`). Columns: env, series, value, seeds, mean, std, median, q25, q75, ci_low and
     ci_high (the 95% percentile bootstrap CI of the mean over seeds; NaN for one seed), and finals (each run's
-    final success, see :func:`run_finals`, in seed order, ";"-joined). Rows come envs alphabetically, series in
-    the order of their first variant, values ascending."""
+    final success, see :func:`run_finals`, in seed order, ";"-joined). As in :func:`results_table`, a NaN score
+    is left out of the statistics (``seeds`` counts the scores that are numbers). Rows come envs alphabetically,
+    series in the order of their first variant, values ascending."""
     finals = run_finals(table, last)
     per_run = table.drop_duplicates("folder").set_index("folder")
     finals["value"] = [float(per_run.at[f, key]) for f in finals.folder]
@@ -150,13 +151,14 @@ def final_against(table: pd.DataFrame, key: str, last: Optional[int] = None) -> 
     rows = []
     for (env, series, value), runs in finals.groupby(["env", "series", "value"], sort=False):
         runs = runs.sort_values("seed", key=lambda seeds: seeds.map(value_sort_key))
-        scores = runs.final.to_numpy(float)
-        one = len(scores) == 1
-        low, high = (float("nan"),) * 2 if one else (float(b[0]) for b in bootstrap_mean_ci(scores[:, None]))
-        rows.append({"env": env, "series": series, "value": value, "seeds": len(scores), "mean": scores.mean(),
-                     "std": float("nan") if one else scores.std(ddof=1), "median": float(np.median(scores)),
-                     "q25": float(np.percentile(scores, 25)), "q75": float(np.percentile(scores, 75)),
-                     "ci_low": low, "ci_high": high, "finals": ";".join(f"{x:.6g}" for x in scores)})
+        summary = summarize_scores(runs.final)
+        scores = finite_scores(runs.final)
+        nan = float("nan")
+        median, q25, q75 = np.percentile(scores, [50, 25, 75]) if scores.size else (nan,) * 3
+        low, high = (float(b[0]) for b in bootstrap_mean_ci(scores[:, None])) if scores.size > 1 else (nan, nan)
+        rows.append({"env": env, "series": series, "value": value, "seeds": summary["n"], "mean": summary["mean"],
+                     "std": summary["std"], "median": float(median), "q25": float(q25), "q75": float(q75),
+                     "ci_low": low, "ci_high": high, "finals": ";".join(f"{x:.6g}" for x in runs.final)})
     frame = pd.DataFrame(rows, columns=["env", "series", "value", "seeds", "mean", "std", "median", "q25", "q75",
                                         "ci_low", "ci_high", "finals"])
     order = frame.assign(_s=frame.series.map(series_rank), _e=frame.env.astype(str))
