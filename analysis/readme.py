@@ -21,6 +21,8 @@ FILE_NOTES = {
     "results.csv": "per env × variant: seeds, final success (mean ± std, IQM with CI), steps to 50/75/95%",
     "results.md": "the results table (Markdown)",
     "results.tex": "the results table (LaTeX, booktabs)",
+    "final_success.md": "final success only, a row per variant and a column per env (display names)",
+    "final_success.tex": "the same (LaTeX, booktabs)",
     "probability_of_improvement.csv": "P(X > Y) of final success per env and over all envs",
     "probability_of_improvement.md": "the same (Markdown)",
     "probability_of_improvement_ci.csv": "P(X > Y) with 95% stratified bootstrap CIs, every ordered pair",
@@ -83,8 +85,10 @@ def _figure(stem: str, caption: str, out: Path) -> list:
 def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], env_names: Mapping[str, str],
                 variant_names: Mapping[str, str], seeds: Mapping[str, str], final: str, curve_caption: str,
                 aggregate: Optional[AggregateFiles], results_markdown: Optional[str],
-                written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "") -> str:
-    """``against``: each --vs key's table in Markdown (its figure is in ``out``)."""
+                written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "",
+                final_markdown: Optional[str] = None) -> str:
+    """``against``: each --vs key's table in Markdown (its figure is in ``out``); ``final_markdown``: the
+    final_success table."""
     left_out: Dict[str, int] = {}
     for run in run_set.excluded:
         left_out[run.status] = left_out.get(run.status, 0) + 1
@@ -122,6 +126,9 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
         for key in against:
             lines += _figure(vs_stem(key), f"Final success against {key}: {against_caption}", out)
         lines += ["## Tables", ""]
+        if final_markdown:
+            lines += ["### Final success per variant and env ([final_success.md](final_success.md))", "",
+                      final_markdown, ""]
         if results_markdown:
             lines += ["### Results per env ([results.md](results.md), with display names)", "", results_markdown, ""]
         for key, markdown in dict(against).items():

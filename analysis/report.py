@@ -16,8 +16,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 from analysis.figures import BAND_LABELS, X_LABELS, plot_learning_curves
 from analysis.runs import RunSet, load_runs, long_table, variant_keys
 from analysis.stats import FINAL_PERCENT
-from analysis.tables import (budget_warnings, curves, display_results, improvement_table, results_table, to_latex,
-                            to_markdown)
+from analysis.tables import (budget_warnings, curves, display_results, final_success_display, improvement_table,
+                             results_table, to_latex, to_markdown)
 
 
 def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
@@ -133,7 +133,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
     written.append(out / "runs.csv")
 
     included = table[table.status == "completed"]
-    results = improvement = aggregate = None
+    results = improvement = aggregate = final_markdown = None
     order: List[str] = []
     against: Dict[str, str] = {}  # --vs key -> its table in Markdown
     curve_caption = ""
@@ -150,6 +150,12 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
         (out / "results.md").write_text(to_markdown(shown))
         (out / "results.tex").write_text(to_latex(shown))
         written += [out / "results.csv", out / "results.md", out / "results.tex"]
+        final_shown = final_success_display(results, {e: figures.env_display(str(e), names) for e in set(results.env)},
+                                            figures.display_names(order, names))
+        final_markdown = to_markdown(final_shown)
+        (out / "final_success.md").write_text(final_markdown)
+        (out / "final_success.tex").write_text(to_latex(final_shown, text_columns=1))
+        written += [out / "final_success.md", out / "final_success.tex"]
         improvement = improvement_table(included, last=last)
         if not improvement.empty:
             improvement.to_csv(out / "probability_of_improvement.csv", index=False)
@@ -175,7 +181,8 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
         variant_keys(run_set.included or run_set.runs), {e: figures.env_display(e, names) for e in envs},
         figures.display_names(order, names), seeds, final_description(last), curve_caption, aggregate,
         display_table(display_results(results, last), names) if results is not None else None,
-        written + [readme], against=against, against_caption=figures.final_against_subtitle(band)))
+        written + [readme], against=against, against_caption=figures.final_against_subtitle(band),
+        final_markdown=final_markdown))
     written.append(readme)
     return written
 

@@ -283,6 +283,23 @@ def display_results(results: pd.DataFrame, last: Optional[int] = None) -> pd.Dat
     })
 
 
+def final_success_display(results: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:
+    """The results table's final success as one small printable table, the shape of the README's: a row per
+    variant, a column per env named with the env steps its final success is taken at, cells mean ± std over seeds
+    ("—" where a variant did not run an env). ``env_names`` and ``variant_names`` map raw names to display text;
+    the "all envs" rows are left out (they mix envs of different budgets)."""
+    per_env = results[results.env != ALL_ENVS]
+    envs = sorted(set(per_env.env), key=str)
+    variants = list(dict.fromkeys(per_env.variant))
+    cells = {(r.env, r.variant): _mean_std(r.mean, r.std, r.seeds) for r in per_env.itertuples()}
+    out = {"final success, mean ± std": [variant_names[v] for v in variants]}
+    for env in envs:
+        rows = per_env[per_env.env == env]
+        steps = _span(rows.final_env_steps_min.min(), rows.final_env_steps_max.max(), _count)
+        out[f"{env_names[env]} at {steps} env steps"] = [cells.get((env, v), "—") for v in variants]
+    return pd.DataFrame(out)
+
+
 def to_markdown(frame: pd.DataFrame) -> str:
     header = "| " + " | ".join(map(str, frame.columns)) + " |"
     rule = "| " + " | ".join("---" for _ in frame.columns) + " |"
@@ -290,14 +307,15 @@ def to_markdown(frame: pd.DataFrame) -> str:
     return "\n".join([header, rule, *body]) + "\n"
 
 
-def to_latex(frame: pd.DataFrame) -> str:
+def to_latex(frame: pd.DataFrame, text_columns: int = 2) -> str:
+    """A booktabs tabular: the first ``text_columns`` columns left-aligned, the numbers right-aligned."""
     def escape(text: str) -> str:
         for raw, latex in (("\\", r"\textbackslash{}"), ("&", r"\&"), ("%", r"\%"), ("_", r"\_"), ("#", r"\#"),
                            ("±", r"$\pm$"), ("—", "---"), ("–", "--")):
             text = text.replace(raw, latex)
         return text
 
-    lines = [r"\begin{tabular}{" + "l" * 2 + "r" * (len(frame.columns) - 2) + "}", r"\toprule",
+    lines = [r"\begin{tabular}{" + "l" * text_columns + "r" * (len(frame.columns) - text_columns) + "}", r"\toprule",
              " & ".join(escape(str(c)) for c in frame.columns) + r" \\", r"\midrule"]
     lines += [" & ".join(escape(str(v)) for v in row) + r" \\" for row in frame.itertuples(index=False)]
     lines += [r"\bottomrule", r"\end{tabular}"]

@@ -356,3 +356,26 @@ def test_vs_refuses_a_key_it_cannot_draw_before_writing_anything(tmp_path, capsy
     assert analysis_main([str(tmp_path / "sweep"), "--out", str(tmp_path / "r"), "--vs", key]) == 2
     assert says in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+# -- 10. the final-success table (a row per variant, a column per env) ----------------------------------------------
+
+
+def test_final_success_table_by_hand(tmp_path):
+    """Two envs of different budgets, one variant missing from one env: the cells are mean ± std over seeds of the
+    last evaluations, each env's column names the env steps its finals are taken at, and the missing cell is "—"."""
+    finals = {("fetch_push", "her"): [0.6, 0.8], ("fetch_push", "uniform"): [0.0, 0.1],
+              ("fetch_reach", "her"): [1.0, 0.9]}
+    for (env, buffer), values in finals.items():
+        for seed, final in enumerate(values):
+            make_run(tmp_path / "sweep", f"env={env},buffer={buffer},seed={seed}", [0.0, final], env=env,
+                     buffer=buffer, seed=seed, steps_per_epoch=2000 if env == "fetch_push" else 500)
+    code, *_ = report(tmp_path / "sweep", "--last", "1", "--bootstrap-reps", "200", out=tmp_path / "r")
+    assert code == 0
+    lines = (tmp_path / "r" / "final_success.md").read_text().splitlines()
+    assert lines[0] == "| final success, mean ± std | FetchPush at 4,000 env steps | FetchReach at 1,000 env steps |"
+    assert lines[2:] == ["| HER | 0.700 ± 0.141 | 0.950 ± 0.071 |", "| no HER (uniform replay) | 0.050 ± 0.071 | — |"]
+    tex = (tmp_path / "r" / "final_success.tex").read_text()
+    assert tex.startswith(r"\begin{tabular}{lrr}") and r"HER & 0.700 $\pm$ 0.141 & 0.950 $\pm$ 0.071 \\" in tex
+    readme = (tmp_path / "r" / "README.md").read_text()
+    assert "### Final success per variant and env" in readme and lines[3] in readme
