@@ -113,3 +113,39 @@ def test_runs_of_one_config_agree_on_the_epochs_both_have():
             common = min(len(first), len(again))
             pd.testing.assert_frame_equal(first.head(common), again.head(common),
                                           obj=f"{dirs[0].relative_to(RESULTS)} vs {other.relative_to(RESULTS)}")
+
+
+def readme_results_section() -> str:
+    text = (REPO / "README.md").read_text()
+    start = text.index("\n## Results\n")
+    end = text.find("\n## ", start + 1)
+    return text[start:end if end > 0 else None]
+
+
+def markdown_tables(text: str):
+    """Each run of consecutive lines starting with "|", as a list of lines."""
+    tables, current = [], []
+    for line in text.splitlines() + [""]:
+        if line.startswith("|"):
+            current.append(line)
+        elif current:
+            tables.append(current)
+            current = []
+    return tables
+
+
+def test_readme_results_show_only_what_analysis_wrote():
+    """Every table in the README's Results is a committed report's table, verbatim (final_success.md,
+    final_vs_KEY.md, ...), and every figure there is a committed report's figure: none is typed by hand."""
+    section = readme_results_section()
+    tables = markdown_tables(section)
+    figures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", section)
+    assert tables and figures
+    reports = {path: path.read_text().splitlines() for path in RESULTS.glob("*/report/*.md")}
+    for table in tables:
+        found = [path for path, lines in reports.items()
+                 if any(lines[i:i + len(table)] == table for i in range(len(lines) - len(table) + 1))]
+        assert found, "a README Results table that no committed report wrote:\n" + "\n".join(table)
+    for figure in figures:
+        path = REPO / figure
+        assert path.parent.name == "report" and path.parent.parent.parent == RESULTS and path.is_file(), figure
