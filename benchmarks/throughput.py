@@ -12,7 +12,8 @@ Everything runs with one torch thread, except the 8-worker rows that say otherwi
    are interleaved over rounds so machine drift cancels; the table shows the median over rounds.
    Then 8 emulated workers (budget.workers=8, the schedule of the Push, Slide and PickAndPlace presets: 16
    episodes per cycle in 16 envs, 40 batches of 2048, 80 test episodes): float32 and bfloat16, at 1 torch thread
-   and at all cores, and with the 16 envs in subprocesses (`--workers` runs only this table).
+   and at all cores, and with the 16 envs in subprocesses (`--workers` runs only this table; `--blas` compares
+   numpy's BLAS on 1 thread, herlab's setting, with all cores on the bfloat16 1-thread run).
 2. The cost of one gradient update (DDPG, batch 256): herlab, SB3, and a minimal PyTorch loop of the same networks
    (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes; the same with 3x8
    nets, where what is measured is each implementation's own cost per step.
@@ -469,12 +470,14 @@ def run_alone(name: str, epochs: int, cycles: int) -> None:
     print(json.dumps(all_runs(epochs, cycles)[name]()))
 
 
-def isolated(name: str, epochs: int, cycles: int) -> float:
+def isolated(name: str, epochs: int, cycles: int, blas_threads: int = 1) -> float:
     """env steps/s of one whole run in a fresh process. When all runs shared one long process, SB3's runs there
     were slower than alone (112-123 against 130-137 env steps/s) and herlab's less so, which flattered herlab; a
-    process per run shares nothing."""
+    process per run shares nothing. ``blas_threads``: numpy's OpenBLAS threads in that process (1 is what
+    ``python -m herlab`` sets; this script imports numpy before herlab, so it passes the value in the environment)."""
     command = [sys.executable, __file__, "--run", name, "--epochs", str(epochs), "--cycles", str(cycles)]
-    out = subprocess.run(command, cwd=REPO, check=True, capture_output=True, text=True)
+    env = dict(os.environ, OPENBLAS_NUM_THREADS=str(blas_threads))
+    out = subprocess.run(command, cwd=REPO, check=True, capture_output=True, text=True, env=env)
     return float(out.stdout.strip().splitlines()[-1])
 
 
@@ -496,11 +499,34 @@ def worker_table(cycles: int, rounds: int) -> None:
         print(f"| {name.removeprefix('workers=8: ')} | {value:.1f} | {value / base:.2f}x |")
 
 
+def blas_table(cycles: int, rounds: int) -> None:
+    """numpy's OpenBLAS on 1 thread (herlab's setting) against all cores, on the 8-worker bfloat16 run at one torch
+    thread (a campaign lane's run), in interleaved rounds. The difference shows when other work shares the cores:
+    run it beside a campaign, or start the same command twice at once."""
+    cores = len(os.sched_getaffinity(0))
+    name = "workers=8: bfloat16, 1 thread(s)"
+    rows = {"numpy BLAS on 1 thread (herlab)": 1, f"numpy BLAS on {cores} threads (OpenBLAS's default)": cores}
+    rates = {row: [] for row in rows}
+    for r in range(rounds):
+        for row, threads in rows.items():
+            rates[row].append(isolated(name, 1, cycles, blas_threads=threads))
+            print(f"  round {r + 1}/{rounds}: {row}: {rates[row][-1]:.1f} env steps/s", flush=True)
+    median = {row: statistics.median(v) for row, v in rates.items()}
+    base = median[list(rows)[1]]
+    print(f"\n## numpy's BLAS threads, 8 workers on FetchPush, bfloat16, 1 torch thread: 1 epoch x {cycles} cycles, "
+          f"median of {rounds} round(s)\n")
+    print(f"| run | env steps/s | ratio to {cores} BLAS threads |")
+    print("| --- | ---: | ---: |")
+    for row, value in median.items():
+        print(f"| {row} | {value:.1f} | {value / base:.2f}x |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="1 epoch x 10 cycles per run, 1 round")
     parser.add_argument("--rounds", type=int, default=None)
     parser.add_argument("--workers", action="store_true", help="only the 8-emulated-workers table")
+    parser.add_argument("--blas", action="store_true", help="only numpy's BLAS threads, 1 against all cores")
     parser.add_argument("--run", help=argparse.SUPPRESS)  # internal: one whole run, in the child of isolated()
     parser.add_argument("--epochs", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--cycles", type=int, help=argparse.SUPPRESS)
@@ -513,6 +539,8 @@ def main() -> None:
     worker_cycles = 5 if args.quick else 20
     if args.workers:
         return worker_table(worker_cycles, rounds)
+    if args.blas:
+        return blas_table(worker_cycles, args.rounds or 3)
 
     names = list(whole_runs(epochs, cycles))
     rates = {name: [] for name in names}

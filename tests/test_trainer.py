@@ -108,3 +108,24 @@ def test_no_two_runs_share_an_env_stream():
         first_goals.append(obs["desired_goal"][index].copy())
         venv.close()
     assert not np.array_equal(*first_goals)
+
+
+def test_numpy_blas_threads_leave_results_unchanged(tmp_path):
+    """herlab runs numpy's OpenBLAS on one thread for speed (herlab/__init__.py): acting's matmuls are small. Its
+    8-worker acting batches (8 states by 256 x 256) are large enough for OpenBLAS to split over two threads, and a
+    run made that way has the same metrics."""
+    import os
+    import subprocess
+    import sys
+
+    from conftest import REPO
+
+    metrics = []
+    for threads in ("1", "2"):
+        folder = tmp_path / f"blas{threads}"
+        subprocess.run([sys.executable, "-m", "herlab", *TINY, "env=fetch_push", "budget.workers=8", "seed=3",
+                        f"hydra.run.dir={folder}"], cwd=REPO, check=True, capture_output=True,
+                       env=dict(os.environ, OPENBLAS_NUM_THREADS=threads, OMP_NUM_THREADS="1"))
+        metrics.append(pd.read_csv(folder / "metrics.csv").drop(columns="wall_s"))
+    assert len(metrics[0]) == 2
+    pd.testing.assert_frame_equal(metrics[0], metrics[1])
