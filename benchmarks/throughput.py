@@ -481,15 +481,21 @@ def isolated(name: str, epochs: int, cycles: int, blas_threads: int = 1) -> floa
     return float(out.stdout.strip().splitlines()[-1])
 
 
+def interleaved_medians(runs: dict, rounds: int) -> dict:
+    """Row -> median env steps/s over ``rounds``, each round timing every row once in turn (``runs``: row -> a
+    function timing one run), so that machine drift falls on all rows alike."""
+    rates = {row: [] for row in runs}
+    for r in range(rounds):
+        for row, timed in runs.items():
+            rates[row].append(timed())
+            print(f"  round {r + 1}/{rounds}: {row}: {rates[row][-1]:.1f} env steps/s", flush=True)
+    return {row: statistics.median(v) for row, v in rates.items()}
+
+
 def worker_table(cycles: int, rounds: int) -> None:
     """The 8-emulated-workers table: env steps/s of each :func:`worker_runs` row, as a ratio to float32 on 1 thread."""
     names = [f"workers=8: {k}" for k in worker_runs(cycles)]
-    rates = {name: [] for name in names}
-    for r in range(rounds):
-        for name in names:
-            rates[name].append(isolated(name, 1, cycles))
-            print(f"  round {r + 1}/{rounds}: {name}: {rates[name][-1]:.1f} env steps/s", flush=True)
-    median = {name: statistics.median(v) for name, v in rates.items()}
+    median = interleaved_medians({name: lambda n=name: isolated(n, 1, cycles) for name in names}, rounds)
     base = median[names[0]]
     print(f"\n## 8 emulated workers, FetchPush: 1 epoch x {cycles} cycles x (16 episodes, 40 batches of 2048), 80 test "
           f"episodes, 16 envs, median of {rounds} round(s)\n")
@@ -506,12 +512,8 @@ def blas_table(cycles: int, rounds: int) -> None:
     cores = len(os.sched_getaffinity(0))
     name = "workers=8: bfloat16, 1 thread(s)"
     rows = {"numpy BLAS on 1 thread (herlab)": 1, f"numpy BLAS on {cores} threads (OpenBLAS's default)": cores}
-    rates = {row: [] for row in rows}
-    for r in range(rounds):
-        for row, threads in rows.items():
-            rates[row].append(isolated(name, 1, cycles, blas_threads=threads))
-            print(f"  round {r + 1}/{rounds}: {row}: {rates[row][-1]:.1f} env steps/s", flush=True)
-    median = {row: statistics.median(v) for row, v in rates.items()}
+    median = interleaved_medians({row: lambda t=threads: isolated(name, 1, cycles, blas_threads=t)
+                                  for row, threads in rows.items()}, rounds)
     base = median[list(rows)[1]]
     print(f"\n## numpy's BLAS threads, 8 workers on FetchPush, bfloat16, 1 torch thread: 1 epoch x {cycles} cycles, "
           f"median of {rounds} round(s)\n")
@@ -543,12 +545,7 @@ def main() -> None:
         return blas_table(worker_cycles, args.rounds or 3)
 
     names = list(whole_runs(epochs, cycles))
-    rates = {name: [] for name in names}
-    for r in range(rounds):
-        for name in names:
-            rates[name].append(isolated(name, epochs, cycles))
-            print(f"  round {r + 1}/{rounds}: {name}: {rates[name][-1]:.1f} env steps/s", flush=True)
-    median = {name: statistics.median(v) for name, v in rates.items()}
+    median = interleaved_medians({name: lambda n=name: isolated(n, epochs, cycles) for name in names}, rounds)
 
     print(f"\n## env steps/s, FetchPush, paper schedule, {epochs} epoch(s) x {cycles} cycles, 1 torch thread, "
           f"median of {rounds} round(s)\n")
