@@ -122,7 +122,7 @@ hydra:
     - buffer=her
     - seed=2
     - +sweep=single_goal
-    - budget.epochs=5
+    - budget.epochs=50
     - progress=False
     - torch_threads=1
   job:

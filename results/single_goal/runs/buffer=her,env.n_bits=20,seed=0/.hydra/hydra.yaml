@@ -122,15 +122,15 @@ hydra:
     - buffer=her
     - seed=0
     - +sweep=single_goal
-    - budget.epochs=5
+    - budget.epochs=50
     - progress=False
     - torch_threads=1
   job:
     name: herlab
     chdir: null
     override_dirname: buffer=her,env.n_bits=20
-    id: '9'
-    num: 9
+    id: '3'
+    num: 3
     config_name: config
     env_set: {}
     env_copy: []

@@ -29,7 +29,7 @@ env:
   max_steps: null
   continuous: null
 budget:
-  epochs: 5
+  epochs: 50
   cycles: 50
   episodes_per_cycle: 2
   batches_per_cycle: 40

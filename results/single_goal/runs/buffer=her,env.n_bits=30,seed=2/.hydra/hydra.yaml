@@ -122,15 +122,15 @@ hydra:
     - buffer=her
     - seed=2
     - +sweep=single_goal
-    - budget.epochs=5
+    - budget.epochs=50
     - progress=False
     - torch_threads=1
   job:
     name: herlab
     chdir: null
     override_dirname: buffer=her,env.n_bits=30
-    id: '17'
-    num: 17
+    id: '5'
+    num: 5
     config_name: config
     env_set: {}
     env_copy: []

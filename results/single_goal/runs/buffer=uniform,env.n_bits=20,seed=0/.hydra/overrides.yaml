@@ -2,6 +2,6 @@
 - buffer=uniform
 - seed=0
 - +sweep=single_goal
-- budget.epochs=5
+- budget.epochs=50
 - progress=False
 - torch_threads=1

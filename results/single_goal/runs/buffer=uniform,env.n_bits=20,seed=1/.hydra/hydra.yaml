@@ -122,15 +122,15 @@ hydra:
     - buffer=uniform
     - seed=1
     - +sweep=single_goal
-    - budget.epochs=5
+    - budget.epochs=50
     - progress=False
     - torch_threads=1
   job:
     name: herlab
     chdir: null
     override_dirname: buffer=uniform,env.n_bits=20
-    id: '7'
-    num: 7
+    id: '1'
+    num: 1
     config_name: config
     env_set: {}
     env_copy: []

@@ -122,15 +122,15 @@ hydra:
     - buffer=uniform
     - seed=0
     - +sweep=single_goal
-    - budget.epochs=5
+    - budget.epochs=50
     - progress=False
     - torch_threads=1
   job:
     name: herlab
     chdir: null
     override_dirname: buffer=uniform,env.n_bits=30
-    id: '12'
-    num: 12
+    id: '0'
+    num: 0
     config_name: config
     env_set: {}
     env_copy: []
