@@ -6,7 +6,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
-from typing import List
+from typing import Dict, List, Optional
 
 import pytest
 from hydra import compose, initialize_config_dir
@@ -40,9 +40,11 @@ def group_options(group: str) -> List[str]:
     return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
 
 
-def run_cli(args: List[str], cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
-    """Run `python -m herlab ARGS` in ``cwd``, one torch thread, no progress bar."""
-    env = dict(os.environ, OMP_NUM_THREADS="1", HYDRA_FULL_ERROR="0")
+def run_cli(args: List[str], cwd: Path, timeout: float = 300, env: Optional[Dict[str, str]] = None
+            ) -> subprocess.CompletedProcess:
+    """Run `python -m herlab ARGS` in ``cwd``, one torch thread, no progress bar; ``env``: more environment
+    variables for it."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", HYDRA_FULL_ERROR="0", **(env or {}))
     return subprocess.run(
         [sys.executable, "-m", "herlab", *args, "progress=false"],
         cwd=cwd,

@@ -13,7 +13,7 @@ from herlab.run_folder import METRICS_COLUMNS
 from herlab.env import make_task
 from herlab.trainer import derive_seeds, env_seeds, make_vector_env, train
 
-from conftest import typed_cfg
+from conftest import run_cli, typed_cfg
 
 TINY = ["budget=tiny", "progress=false"]
 
@@ -114,18 +114,12 @@ def test_numpy_blas_threads_leave_results_unchanged(tmp_path):
     """herlab runs numpy's OpenBLAS on one thread for speed (herlab/__init__.py): acting's matmuls are small. Its
     8-worker acting batches (8 states by 256 x 256) are large enough for OpenBLAS to split over two threads, and a
     run made that way has the same metrics."""
-    import os
-    import subprocess
-    import sys
-
-    from conftest import REPO
-
     metrics = []
     for threads in ("1", "2"):
         folder = tmp_path / f"blas{threads}"
-        subprocess.run([sys.executable, "-m", "herlab", *TINY, "env=fetch_push", "budget.workers=8", "seed=3",
-                        f"hydra.run.dir={folder}"], cwd=REPO, check=True, capture_output=True,
-                       env=dict(os.environ, OPENBLAS_NUM_THREADS=threads, OMP_NUM_THREADS="1"))
+        done = run_cli(["budget=tiny", "env=fetch_push", "budget.workers=8", "seed=3", f"hydra.run.dir={folder}"],
+                       cwd=tmp_path, env={"OPENBLAS_NUM_THREADS": threads})
+        assert done.returncode == 0, done.stderr
         metrics.append(pd.read_csv(folder / "metrics.csv").drop(columns="wall_s"))
     assert len(metrics[0]) == 2
     pd.testing.assert_frame_equal(metrics[0], metrics[1])
