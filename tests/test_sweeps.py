@@ -186,3 +186,58 @@ def test_presets_run_their_seeds_worker_counts_and_precision(preset, overrides, 
 
     cfg = typed_cfg([f"+sweep={preset}", *overrides])
     assert (cfg.budget.workers, cfg.budget.epochs, cfg.algo.precision) == (workers, epochs, precision)
+
+
+CAMPAIGN = [line for line in (REPO / "sweeps" / "campaign.txt").read_text().splitlines()
+            if line.strip() and not line.startswith("#")]
+
+
+@pytest.mark.parametrize("line", CAMPAIGN, ids=lambda line: line.split(" budget.epochs")[0].split("+sweep=")[1])
+def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line):
+    import shlex
+
+    from herlab.callbacks import check_job, sweep_jobs
+
+    words = shlex.split(line)
+    assert words[:3] == ["python", "-m", "herlab"]
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=words[3:], return_hydra_config=True)
+        jobs = sweep_jobs(cfg)
+        # one run a line, so that a lane's unit of work is one run that fits a block
+        assert jobs is not None and len(jobs) == 1
+        assert check_job(cfg, jobs[0]) is None
+    # herlab's own name-excluded keys plus budget.epochs: a longer budget later extends these runs, and the folder
+    # names match the committed runs' (her_vs_ddpg's Push her arm is strategies' future and k's k = 4)
+    default = compose_default_exclude_keys()
+    assert list(cfg.hydra.job.config.override_dirname.exclude_keys) == default[:2] + ["budget.epochs"] + default[2:]
+    assert not Path(cfg.hydra.sweep.dir).is_absolute()
+
+
+def compose_default_exclude_keys() -> list:
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose(config_name="config", return_hydra_config=True)
+    return list(cfg.hydra.job.config.override_dirname.exclude_keys)
+
+
+def test_two_lanes_run_each_queued_command_once_and_log_its_exit_status(tmp_path):
+    import subprocess
+
+    done = tmp_path / "done.txt"
+    queue = tmp_path / "queue.txt"
+    commands = [f"sleep 0.2; echo {i} >> {done}" for i in range(6)]
+    queue.write_text("# a comment\n\n" + "\n".join(commands[:3]) + "\nexit 3\n" + "\n".join(commands[3:]) + "\n")
+    lane = [str(REPO / "sweeps" / "lane.sh"), str(queue)]
+    lanes = [subprocess.Popen(lane, cwd=tmp_path, stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    logs = [process.communicate(timeout=60)[0] for process in lanes]
+    assert all(process.returncode == 0 for process in lanes)
+    assert sorted(done.read_text().split()) == [str(i) for i in range(6)]
+    assert sum(log.count("start:") for log in logs) == 7
+    assert sum(log.count("exit 3: exit 3") for log in logs) == 1
+    assert all(log.rstrip().endswith("queue done") for log in logs)
+    assert sorted(int(n) for n in (tmp_path / "queue.txt.taken").read_text().split()) == [3, 4, 5, 6, 7, 8, 9]
+    # every line is taken: a lane started again in the same folder runs nothing
+    again = subprocess.run(lane, cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert again.returncode == 0 and "start:" not in again.stdout
+    assert len(done.read_text().split()) == 6
