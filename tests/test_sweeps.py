@@ -241,3 +241,36 @@ def test_two_lanes_run_each_queued_command_once_and_log_its_exit_status(tmp_path
     again = subprocess.run(lane, cwd=tmp_path, capture_output=True, text=True, timeout=60)
     assert again.returncode == 0 and "start:" not in again.stdout
     assert len(done.read_text().split()) == 6
+
+
+def test_collect_copies_run_folders_without_checkpoints_and_prints_each_status(tmp_path):
+    import subprocess
+
+    def run_folder(path: Path, status: str, final) -> Path:
+        (path / ".hydra").mkdir(parents=True)
+        (path / ".hydra" / "config.yaml").write_text("seed: 0\n")
+        (path / "run.json").write_text(json.dumps({"status": status, "epochs_completed": 3,
+                                                    "final_success_rate": final}))
+        for name in ("metrics.csv", "checkpoint.pt", "run.lock", "herlab.log"):
+            (path / name).write_text("x")
+        return path
+
+    run_folder(tmp_path / "sweep" / "buffer=her,seed=0", "completed", 0.5)
+    run_folder(tmp_path / "sweep" / "buffer=her,seed=1", "interrupted", None)
+    other = run_folder(tmp_path / "elsewhere" / "buffer=her,seed=0", "completed", 0.25)
+    collect = [str(REPO / "sweeps" / "collect.sh"), str(tmp_path / "results" / "p")]
+    result = subprocess.run([*collect, str(tmp_path / "sweep"), "--", f"{other}::strategy=future,seed=0"],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines() == [
+        "buffer=her,seed=0: completed, 3 epochs, final success 0.5",
+        "buffer=her,seed=1: interrupted, 3 epochs, final success None",
+        "strategy=future,seed=0: completed, 3 epochs, final success 0.25"]
+    runs = tmp_path / "results" / "p" / "runs"
+    assert sorted(p.name for p in runs.iterdir()) == ["buffer=her,seed=0", "buffer=her,seed=1",
+                                                      "strategy=future,seed=0"]
+    for run in runs.iterdir():
+        assert sorted(p.name for p in run.iterdir()) == [".hydra", "metrics.csv", "run.json"]
+    # a folder that is not a run is refused
+    bad = subprocess.run([*collect, "--", f"{tmp_path / 'sweep'}::x"], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 1 and "not a run folder" in bad.stderr
