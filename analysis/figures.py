@@ -209,9 +209,11 @@ class LegendPlan:
         wanted = min(3, int(np.ceil(len(widths) / 12)))
         self.width = max(width_in, wanted * max(widths, default=0.0))
         self.ncol = 1
-        for ncol in range(len(widths), 0, -1):  # matplotlib fills a legend column by column
-            rows = int(np.ceil(len(widths) / ncol))
-            if sum(max(widths[c * rows:(c + 1) * rows], default=0.0) for c in range(ncol)) <= self.width:
+        for ncol in range(len(widths), 0, -1):
+            # matplotlib fills a legend column by column, splitting the entries as np.array_split does (4 entries in
+            # 3 columns: 2, 1, 1), so each column is as wide as its widest entry
+            columns = [column for column in np.array_split(np.array(widths), ncol) if len(column)]
+            if sum(column.max() for column in columns) <= self.width:
                 self.ncol = ncol
                 break
         self.loc = "outside lower center"

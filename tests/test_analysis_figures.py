@@ -330,3 +330,23 @@ def test_final_against_a_key_is_drawn_on_a_log_axis_only_for_wide_positive_range
         assert [p.suffix for p in written] == [".png", ".pdf"] and _not_blank(written[0])
     again = plot_final_against(frame, "k", tmp_path / "again", "ci")
     assert [p.read_bytes() for p in again] == [p.read_bytes() for p in written]  # no date inside: same bytes
+
+
+@pytest.mark.parametrize("labels", [
+    [f"strategy: {s} (n = 3)" for s in ("episode", "final", "future", "random")],
+    ["HER (n = 3)", "HER+PER (n = 3)"],
+    [f"k = {k} (n = 3)" for k in (1, 2, 4, 8, 16)],
+    [f"buffer=her, strategy=future, k = {i} (n = 3)" for i in range(7)],
+    [f"k = {i} (n = 3)" for i in range(30)]])
+def test_the_planned_legend_fits_inside_its_figure(labels):
+    import matplotlib.pyplot as plt
+
+    plan = figures.LegendPlan(labels, 5.2)
+    fig = plt.figure(figsize=(plan.width, 3.0 + plan.extra_height), layout="constrained")
+    fig.add_subplot().plot([0, 1])
+    legend = plan.draw(fig, [plt.Line2D([], [], marker="o") for _ in labels])
+    fig.canvas.draw()
+    box, page = legend.get_window_extent(), fig.bbox
+    plt.close(fig)
+    assert page.x0 <= box.x0 and box.x1 <= page.x1, (box, page)
+    assert page.y0 <= box.y0 and box.y1 <= page.y1, (box, page)
