@@ -1,0 +1,8 @@
+- env=fetch_push
+- buffer=her
+- strategy=episode
+- seed=1
+- +sweep=strategies
+- budget.epochs=10
+- progress=False
+- torch_threads=1
