@@ -340,8 +340,10 @@ class Config:
         return self.n_envs if self.n_envs is not None else self.budget.cycle_episodes
 
 
-# Top-level keys that change how a run is shown, scheduled or stored, never its results: left out of the run's
-# config hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs).
+# Top-level keys that change how a run is shown, scheduled or stored, not what it is: left out of the run's config
+# hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs). Two of them, torch_threads
+# and device, change the floating-point rounding of the gradient steps, so a run repeats digit for digit only at the
+# same values (run.json records them, per resumed segment too); its config, and what it samples, stay the same.
 NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "restart", "logger", "device",
                    "objective_epochs")
 

@@ -16,6 +16,7 @@ import dataclasses
 import fcntl
 import hashlib
 import json
+import logging
 import os
 import socket
 import traceback
@@ -27,6 +28,8 @@ from typing import Iterator, Optional
 from omegaconf import OmegaConf
 
 from herlab.config import ADDED_KEYS, NON_RESULT_KEYS
+
+log = logging.getLogger("herlab")
 
 METRICS_COLUMNS = (
     "epoch",
@@ -246,7 +249,16 @@ class RunFolder:
         self.info.update(status="running", epochs=cfg.budget.epochs, epochs_completed=rows, config_hash=digest,
                          identity_hash=identity, error=None, finished=None, final_success_rate=None)
         # A resumed run may continue with other threads or another device than it started with: each resume
-        # records its own, so run.json never claims the first segment's for the whole run.
+        # records its own, so run.json never claims the first segment's for the whole run. Either changes the
+        # floating-point rounding of the gradient steps (2 threads split a product's sums differently from 1), so
+        # the run goes on as a sample of the same config but no longer digit for digit as an uninterrupted run.
+        previous = (self.info.get("resumed") or [self.info])[-1]
+        changed = [f"{key} {previous.get(key)} -> {getattr(cfg, key)}" for key in ("torch_threads", "device")
+                   if key in previous and previous[key] != getattr(cfg, key)]
+        if changed:
+            log.warning("%s continues with %s: the same config, but its numbers from epoch %d on differ from an "
+                        "uninterrupted run's in their rounding (set them as before to continue it exactly)",
+                        self.path, ", ".join(changed), rows)
         self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows,
                                                     "torch_threads": cfg.torch_threads, "device": cfg.device})
         self.info["versions"] = package_versions()

@@ -99,11 +99,14 @@ def test_runs_of_one_config_agree_on_the_epochs_both_have():
     """An arm two presets share (strategies' `future` is her_vs_ddpg's Push her arm, ...) is committed in both
     folders as a copy of one run, and a run trained on further (bitflip_probe) starts as its shorter twin did:
     wherever two committed runs have the same identity hash (the config but for budget.epochs), their metrics agree
-    on the epochs both have."""
+    on the epochs both have. Runs of one config repeat digit for digit only at one thread count and device (they
+    round the gradient steps' sums), so those are part of what must match."""
     by_identity = {}
     for run_dir in COMMITTED_RUNS:
-        digest = json.loads((run_dir / "run.json").read_text())["identity_hash"]
-        by_identity.setdefault(digest, []).append(run_dir)
+        info = json.loads((run_dir / "run.json").read_text())
+        segments = [(info.get("torch_threads"), info.get("device"))] + [
+            (r.get("torch_threads"), r.get("device")) for r in info.get("resumed", [])]
+        by_identity.setdefault((info["identity_hash"], frozenset(segments)), []).append(run_dir)
     shared = {digest: dirs for digest, dirs in by_identity.items() if len(dirs) > 1}
     assert shared  # the copies above are committed, so this test compares something
     for dirs in shared.values():

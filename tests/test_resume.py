@@ -144,6 +144,11 @@ def test_each_resume_records_its_threads_and_device(tmp_path):
     info = json.loads((folder / "run.json").read_text())
     assert info["torch_threads"] == 1  # what the run started with
     assert [(r["epochs_completed"], r["torch_threads"], r["device"]) for r in info["resumed"]] == [(2, 2, "cpu")]
+    # another thread count rounds the gradient steps' sums differently: the user is told the run is no longer exact
+    said = extended.stdout + extended.stderr
+    assert "continues with torch_threads 1 -> 2" in said and "from epoch 2 on" in said, said[-2000:]
+    again = run_cli(args + ["torch_threads=2", "budget.epochs=4"], cwd=tmp_path)
+    assert again.returncode == 0 and "continues with" not in again.stdout + again.stderr  # as the last segment
 
 
 def test_extending_without_a_checkpoint_is_refused(tmp_path):

@@ -212,6 +212,8 @@ def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line)
     default = compose_default_exclude_keys()
     assert list(cfg.hydra.job.config.override_dirname.exclude_keys) == default[:2] + ["budget.epochs"] + default[2:]
     assert not Path(cfg.hydra.sweep.dir).is_absolute()
+    # one thread for every campaign run, as the committed runs had: runs repeat digit for digit only at one count
+    assert "torch_threads=1" in words
 
 
 def compose_default_exclude_keys() -> list:

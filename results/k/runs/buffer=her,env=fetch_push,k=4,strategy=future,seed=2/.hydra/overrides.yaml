@@ -1,0 +1,7 @@
+- env=fetch_push
+- buffer=her
+- seed=2
+- +sweep=her_vs_ddpg
+- budget.epochs=10
+- algo.precision=bfloat16
+- progress=False

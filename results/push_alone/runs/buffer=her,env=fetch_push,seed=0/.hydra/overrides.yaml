@@ -1,0 +1,7 @@
+- env=fetch_push
+- buffer=her
+- seed=0
+- +sweep=her_vs_ddpg
+- budget.epochs=15
+- progress=False
+- vector_env=async
