@@ -19,10 +19,15 @@ EXPECTED = {"her_vs_ddpg", "strategies", "k", "per_vs_her", "hgr", "bitflip", "s
             "ci_tiny_uniform", "single_goal"}
 
 
-def sweep_params(name: str, overrides=()) -> dict:
+def compose_with_hydra(overrides=()):
+    """The config of those overrides with its hydra node (sweeper params, folder-name settings)."""
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"+sweep={name}", *overrides], return_hydra_config=True)
+        return compose(config_name="config", overrides=list(overrides), return_hydra_config=True)
+
+
+def sweep_params(name: str, overrides=()) -> dict:
+    cfg = compose_with_hydra([f"+sweep={name}", *overrides])
     return dict(cfg.hydra.sweeper.params), cfg
 
 
@@ -190,6 +195,8 @@ def test_presets_run_their_seeds_worker_counts_and_precision(preset, overrides, 
 
 CAMPAIGN = [line for line in (REPO / "sweeps" / "campaign.txt").read_text().splitlines()
             if line.strip() and not line.startswith("#")]
+# the keys herlab leaves out of run folder names by default (conf/config.yaml)
+DEFAULT_EXCLUDE_KEYS = list(compose_with_hydra().hydra.job.config.override_dirname.exclude_keys)
 
 
 @pytest.mark.parametrize("line", CAMPAIGN, ids=lambda line: line.split(" budget.epochs")[0].split("+sweep=")[1])
@@ -209,18 +216,11 @@ def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line)
         assert check_job(cfg, jobs[0]) is None
     # herlab's own name-excluded keys plus budget.epochs: a longer budget later extends these runs, and the folder
     # names match the committed runs' (her_vs_ddpg's Push her arm is strategies' future and k's k = 4)
-    default = compose_default_exclude_keys()
+    default = DEFAULT_EXCLUDE_KEYS
     assert list(cfg.hydra.job.config.override_dirname.exclude_keys) == default[:2] + ["budget.epochs"] + default[2:]
     assert not Path(cfg.hydra.sweep.dir).is_absolute()
     # one thread for every campaign run, as the committed runs had: runs repeat digit for digit only at one count
     assert "torch_threads=1" in words
-
-
-def compose_default_exclude_keys() -> list:
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose(config_name="config", return_hydra_config=True)
-    return list(cfg.hydra.job.config.override_dirname.exclude_keys)
 
 
 def test_two_lanes_run_each_queued_command_once_and_log_its_exit_status(tmp_path):
