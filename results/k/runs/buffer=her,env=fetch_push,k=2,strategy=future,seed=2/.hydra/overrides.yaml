@@ -1,0 +1,9 @@
+- env=fetch_push
+- buffer=her
+- strategy=future
+- k=2
+- seed=2
+- +sweep=k
+- budget.epochs=10
+- progress=False
+- torch_threads=1
