@@ -11,7 +11,7 @@ no buffer, no updates):
   would gain over the other two before anyone writes it.
 
 Each round runs the three once, in the same process, so machine drift shows in every row alike; the table shows
-the median over rounds and the ratio to ``sync``. Run it with nothing else on the machine: the point is how the
+the median over rounds (each round's value is printed as it comes) and the ratio to ``sync``. Run it with nothing else on the machine: the point is how the
 envs share the cores.
 """
 
@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import multiprocessing as mp
 import os
-import statistics
 import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -29,7 +28,9 @@ import gymnasium as gym  # noqa: E402
 import gymnasium_robotics  # noqa: E402
 import numpy as np  # noqa: E402
 
-ENV_ID = "FetchPush-v4"
+from throughput import ENV_ID, interleaved_medians  # noqa: E402
+
+KINDS = ("sync", "async", "pool")
 EPISODE = 50  # FetchPush's time limit: every env is reset together after it, as herlab's collection does
 
 
@@ -110,19 +111,13 @@ def main() -> None:
     parser.add_argument("--processes", type=int, default=os.cpu_count() or 1, help="the pool's subprocesses")
     args = parser.parse_args()
     gym.register_envs(gymnasium_robotics)
-    kinds = ("sync", "async", "pool")
-    rates = {kind: [] for kind in kinds}
-    for round_number in range(args.rounds):
-        for kind in kinds:
-            rates[kind].append(steps_per_second(kind, args.envs, args.steps, args.processes))
-        print(f"round {round_number + 1}: " + ", ".join(f"{k} {rates[k][-1]:.0f}" for k in kinds), flush=True)
-    base = statistics.median(rates["sync"])
+    runs = {kind: lambda k=kind: steps_per_second(k, args.envs, args.steps, args.processes) for kind in KINDS}
+    median = interleaved_medians(runs, args.rounds)
     print(f"\n{args.envs} x {ENV_ID}, {args.steps} steps each, {os.cpu_count()} cores; pool: {args.processes} processes")
-    print("| stepping | env steps/s (median) | ratio to sync | rounds |")
-    print("| --- | ---: | ---: | --- |")
-    for kind in kinds:
-        median = statistics.median(rates[kind])
-        print(f"| {kind} | {median:.0f} | {median / base:.2f}x | {', '.join(f'{r:.0f}' for r in rates[kind])} |")
+    print("| stepping | env steps/s (median) | ratio to sync |")
+    print("| --- | ---: | ---: |")
+    for kind, value in median.items():
+        print(f"| {kind} | {value:.0f} | {value / median['sync']:.2f}x |")
 
 
 if __name__ == "__main__":
