@@ -107,35 +107,43 @@ def test_a_locked_folder_is_refused(tmp_path):
     assert json.loads((folder.path / "run.json").read_text())["status"] == "completed"
 
 
+def epochs_written(metrics):
+    """The epochs of metrics.csv's complete rows (a row being written may be torn)."""
+    lines = metrics.read_text().split("\n")[1:-1] if metrics.exists() else []
+    return [int(line.split(",")[0]) for line in lines]
+
+
 def test_a_second_process_on_a_running_folder_is_refused_at_once(tmp_path):
     folder = tmp_path / "run"
-    epochs = 80
-    args = ["budget=tiny", f"budget.epochs={epochs}", "progress=false", f"hydra.run.dir={folder}"]
+    metrics = folder / "metrics.csv"
+    # more epochs than the test waits for: the first run is still training whenever the second starts
+    args = ["budget=tiny", "budget.epochs=100000", "progress=false", f"hydra.run.dir={folder}"]
     first = subprocess.Popen([sys.executable, "-m", "herlab", *args], cwd=tmp_path,
                              env=dict(os.environ, OMP_NUM_THREADS="1"),
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.time() + 120
-        while time.time() < deadline and first.poll() is None:
-            metrics = folder / "metrics.csv"
-            if metrics.exists() and len(metrics.read_text().splitlines()) >= 2:
-                break
+        while time.time() < deadline and first.poll() is None and not epochs_written(metrics):
             time.sleep(0.05)
-        assert first.poll() is None, "the first run ended before the second started"
+        assert first.poll() is None and epochs_written(metrics), first.stderr.read()[-2000:]
         started = time.time()
         second = run_cli(args, cwd=tmp_path)
         assert second.returncode == 1
         assert time.time() - started < 60
-        assert first.poll() is None, "the first run ended before the second was refused: give it more epochs"
-        assert "in use by herlab pid" in second.stderr and "run.lock" in second.stderr, second.stderr
+        assert f"in use by herlab pid {first.pid}" in second.stderr and "run.lock" in second.stderr, second.stderr
         assert "Traceback" not in second.stderr
-        assert first.wait(timeout=300) == 0, first.stderr.read()[-2000:]
+        # the first run goes on training undisturbed: more rows, in order, and the folder still its own
+        seen = len(epochs_written(metrics))
+        while time.time() < deadline + 60 and first.poll() is None and len(epochs_written(metrics)) <= seen + 1:
+            time.sleep(0.05)
+        assert first.poll() is None, first.stderr.read()[-2000:]
     finally:
-        if first.poll() is None:
-            first.kill()
-    metrics = pd.read_csv(folder / "metrics.csv")
-    assert list(metrics.epoch) == list(range(epochs))
-    assert json.loads((folder / "run.json").read_text())["status"] == "completed"
+        first.kill()
+        first.wait()
+    epochs = epochs_written(metrics)
+    assert len(epochs) > seen + 1 and epochs == list(range(len(epochs)))
+    info = json.loads((folder / "run.json").read_text())
+    assert info["status"] == "running" and info["epochs"] == 100000
 
 
 def test_a_refused_rerun_leaves_the_runs_config(tmp_path):

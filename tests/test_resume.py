@@ -37,6 +37,8 @@ def test_sigkilled_run_resumes_to_the_same_metrics(tmp_path, variant):
     args = BUDGET + variant
     killed, clean = tmp_path / "killed", tmp_path / "clean"
     process = start_run(args + [f"hydra.run.dir={killed}"], tmp_path)
+    # the uninterrupted reference trains beside it, on the other core
+    reference = start_run(args + [f"hydra.run.dir={clean}"], tmp_path)
     deadline = time.time() + 120
     while rows(killed / "metrics.csv") < 3 and time.time() < deadline and process.poll() is None:
         time.sleep(0.02)
@@ -50,8 +52,7 @@ def test_sigkilled_run_resumes_to_the_same_metrics(tmp_path, variant):
 
     resumed = run_cli(args + [f"hydra.run.dir={killed}"], cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
-    reference = run_cli(args + [f"hydra.run.dir={clean}"], cwd=tmp_path)
-    assert reference.returncode == 0
+    assert reference.wait(timeout=300) == 0
     got, want = pd.read_csv(killed / "metrics.csv"), pd.read_csv(clean / "metrics.csv")
     assert list(got.epoch) == list(range(8))  # no duplicated, missing or torn row
     pd.testing.assert_frame_equal(got.drop(columns="wall_s"), want.drop(columns="wall_s"))
