@@ -55,6 +55,12 @@ def run_cli(args: List[str], cwd: Path, timeout: float = 300, env: Optional[Dict
     )
 
 
+def epochs_written(metrics: Path) -> List[int]:
+    """The epochs of a run's metrics.csv rows written whole, while the run may still be writing the next one."""
+    lines = metrics.read_text().split("\n")[1:-1] if metrics.exists() else []
+    return [int(line.split(",")[0]) for line in lines]
+
+
 @pytest.fixture
 def tiny_reach() -> List[str]:
     return ["budget=tiny", "env=fetch_reach", "progress=false"]

@@ -16,7 +16,7 @@ from analysis.runs import find_run_folders, read_run
 from herlab.run_folder import RunFolder, RunFolderBusy, RunFolderCorrupt
 from herlab.trainer import CHECKPOINT, train
 
-from conftest import run_cli, typed_cfg
+from conftest import epochs_written, run_cli, typed_cfg
 
 TINY = ["budget=tiny", "progress=false"]
 
@@ -105,12 +105,6 @@ def test_a_locked_folder_is_refused(tmp_path):
     assert not (folder.path / "run.json").exists()
     train(typed_cfg(TINY), folder.path)  # the lock went with the block
     assert json.loads((folder.path / "run.json").read_text())["status"] == "completed"
-
-
-def epochs_written(metrics):
-    """The epochs of metrics.csv's complete rows (a row being written may be torn)."""
-    lines = metrics.read_text().split("\n")[1:-1] if metrics.exists() else []
-    return [int(line.split(",")[0]) for line in lines]
 
 
 def test_a_second_process_on_a_running_folder_is_refused_at_once(tmp_path):

@@ -17,7 +17,7 @@ import torch
 from herlab.run_folder import RunFolderMismatch
 from herlab.trainer import CHECKPOINT, NonFiniteLossError, Trainer, restore_checkpoint, train
 
-from conftest import REPO, run_cli, typed_cfg
+from conftest import REPO, epochs_written, run_cli, typed_cfg
 
 BUDGET = ["budget=tiny", "budget.epochs=8", "budget.cycles=3", "budget.batches_per_cycle=8"]
 
@@ -28,10 +28,6 @@ def start_run(args, cwd):
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
-def rows(path):
-    return len(path.read_text().splitlines()) - 1 if path.exists() else 0
-
-
 @pytest.mark.parametrize("variant", [["buffer=hgr", "strategy=random"], ["algo=td3", "buffer=per", "noise=ou"]])
 def test_sigkilled_run_resumes_to_the_same_metrics(tmp_path, variant):
     args = BUDGET + variant
@@ -40,7 +36,7 @@ def test_sigkilled_run_resumes_to_the_same_metrics(tmp_path, variant):
     # the uninterrupted reference trains beside it, on the other core
     reference = start_run(args + [f"hydra.run.dir={clean}"], tmp_path)
     deadline = time.time() + 120
-    while rows(killed / "metrics.csv") < 3 and time.time() < deadline and process.poll() is None:
+    while len(epochs_written(killed / "metrics.csv")) < 3 and time.time() < deadline and process.poll() is None:
         time.sleep(0.02)
     assert process.poll() is None, "the run ended before it could be killed"
     process.send_signal(signal.SIGKILL)
