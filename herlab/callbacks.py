@@ -25,6 +25,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 from omegaconf.errors import OmegaConfBaseException
 
 from herlab.config import ConfigError, to_config
+from herlab.run_folder import lock_holder
 from herlab.search import is_search, prepare_storage, search_bound_jobs
 from herlab.validation import validate
 
@@ -85,7 +86,8 @@ class SweepSummary(Callback):
     print each one that did not complete.
 
     Exits with status 2 before the sweep when a job's config is invalid, and with status 1 after it when a run
-    failed, was refused or did not finish, so scripts and CI notice.
+    failed, was refused or did not finish, so scripts and CI notice. A run of the folder that another process is
+    training now (another lane's, whose ``run.lock`` is held) is listed but not counted against the sweep.
     """
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
@@ -125,7 +127,14 @@ class SweepSummary(Callback):
                 statuses[info_path.parent] = {"status": "unreadable run.json"}
         counts = Counter(info.get("status") for info in statuses.values())
         print(f"sweep {sweep_dir}: {len(statuses)} runs, " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
-        bad = {folder: info for folder, info in statuses.items() if info.get("status") != "completed"}
+        # A run another process is training now (another lane or sweep on the same folder) is not this sweep's to
+        # judge: it is listed, and only this sweep's own faults make it exit 1.
+        elsewhere = {folder: holder for folder, info in statuses.items()
+                     if info.get("status") == "running" and (holder := lock_holder(folder)) is not None}
+        for folder, holder in elsewhere.items():
+            print(f"  running in another process ({holder}): {folder}")
+        bad = {folder: info for folder, info in statuses.items()
+               if info.get("status") != "completed" and folder not in elsewhere}
         for folder, info in bad.items():
             error = info.get("error") or {}
             why = f"{error.get('type')}: {error.get('message')}" if error else info.get("status")

@@ -303,6 +303,24 @@ class RunFolder:
         os.replace(tmp, self.info_path)
 
 
+def lock_holder(path: Path) -> Optional[str]:
+    """Who holds the run.lock of the run folder ``path`` now (``"herlab pid N on HOST"``), or None when no live
+    process does: a run whose ``run.json`` says ``running`` is training elsewhere if this names a holder, and was
+    cut short if not. It takes a shared lock for an instant to find out, so a run starting on the folder in that
+    instant is refused as busy (exit 1, its folder untouched)."""
+    try:
+        fd = os.open(Path(path) / LOCK, os.O_RDONLY)
+    except FileNotFoundError:
+        return None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return os.read(fd, 200).decode(errors="replace").strip() or "another process"
+    finally:
+        os.close(fd)  # releases the shared lock when it was taken
+    return None
+
+
 def read_info(path: Path) -> Optional[dict]:
     info = Path(path) / "run.json"
     return json.loads(info.read_text()) if info.exists() else None

@@ -4,6 +4,8 @@ with an invalid job is refused before any run starts; a sweep rerun on another c
 from __future__ import annotations
 
 import json
+import os
+import socket
 from pathlib import Path
 
 import pytest
@@ -11,6 +13,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
 from herlab.config import NON_RESULT_KEYS
+from herlab.run_folder import RunFolder, lock_holder
 
 from conftest import CONF, REPO, run_cli
 
@@ -130,6 +133,32 @@ def test_sweep_jobs_follow_the_basic_sweeper_and_skip_others():
         with open_dict(cfg):
             cfg.hydra.sweeper._target_ = "some.other.Sweeper"
         assert sweep_jobs(cfg) is None
+
+
+def test_a_run_another_process_trains_is_listed_and_one_cut_short_fails_the_sweep(tmp_path):
+    """Two lanes share a sweep folder, so a lane's sweep can end while the other lane's run trains there: that
+    run is listed as running in another process and the ending sweep exits 0. Once no process holds it, the same
+    `running` run.json is a run cut short, and the sweep exits 1."""
+    sweep = tmp_path / "sweep"
+    common = ["-m", "budget=tiny", "seed=0", f"hydra.sweep.dir={sweep}", "hydra.sweep.subdir=seed${seed}"]
+    assert run_cli(common, cwd=tmp_path).returncode == 0
+    other = RunFolder(sweep / "seed1")
+    other.path.mkdir()
+    (other.path / "run.json").write_text(json.dumps({"status": "running"}))
+    assert lock_holder(other.path) is None  # no lock file yet
+    holder = f"herlab pid {os.getpid()} on {socket.gethostname()}"
+    with other.locked():  # the other lane, mid-training
+        assert lock_holder(other.path) == holder
+        beside = run_cli(common, cwd=tmp_path)
+        assert lock_holder(other.path) == holder  # looking did not take it
+    assert beside.returncode == 0, beside.stderr[-2000:]
+    assert f"running in another process ({holder}): {other.path}" in beside.stdout
+    assert "running: " not in beside.stderr
+    assert lock_holder(other.path) is None  # the lock file stays, nobody holds it
+    cut_short = run_cli(common, cwd=tmp_path)
+    assert cut_short.returncode == 1
+    assert f"running: {other.path}: running" in cut_short.stderr
+    assert "another process" not in cut_short.stdout
 
 
 def test_a_sweep_rerun_with_another_config_is_refused_and_the_sweep_fails(tmp_path):
