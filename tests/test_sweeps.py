@@ -13,9 +13,9 @@ from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
 from herlab.config import NON_RESULT_KEYS
-from herlab.run_folder import RunFolder, lock_holder
+from herlab.run_folder import RunFolder, config_hash, lock_holder
 
-from conftest import CONF, REPO, run_cli
+from conftest import CONF, REPO, run_cli, typed_cfg
 
 PRESETS = sorted(p.stem for p in (REPO / "sweeps").glob("*.yaml"))
 EXPECTED = {"her_vs_ddpg", "strategies", "k", "per_vs_her", "hgr", "bitflip", "shaped", "noise_algo", "ci_tiny",
@@ -226,6 +226,9 @@ CAMPAIGN = [line for line in (REPO / "sweeps" / "campaign.txt").read_text().spli
             if line.strip() and not line.startswith("#")]
 # the keys herlab leaves out of run folder names by default (conf/config.yaml)
 DEFAULT_EXCLUDE_KEYS = list(compose_with_hydra().hydra.job.config.override_dirname.exclude_keys)
+# the config hash of every committed run, and where it is
+COMMITTED_RUNS = {json.loads(p.read_text())["config_hash"]: p.parent.relative_to(REPO)
+                  for p in sorted((REPO / "results").glob("*/runs/*/run.json"))}
 
 
 @pytest.mark.parametrize("line", CAMPAIGN, ids=lambda line: line.split(" budget.epochs")[0].split("+sweep=")[1])
@@ -250,6 +253,10 @@ def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line)
     assert not Path(cfg.hydra.sweep.dir).is_absolute()
     # one thread for every campaign run, as the committed runs had: runs repeat digit for digit only at one count
     assert "torch_threads=1" in words
+    # not a run already committed under another preset's name (per_vs_her's PickAndPlace with shared seeds is hgr's
+    # her and per arms; noise_algo's DDPG with Gaussian noise is per_vs_her's FetchSlide HER): collect.sh copies it
+    same = COMMITTED_RUNS.get(config_hash(typed_cfg(jobs[0])))
+    assert same is None, f"this line's run is committed already: {same} (copy it with sweeps/collect.sh -- SRC::NAME)"
 
 
 def test_two_lanes_run_each_queued_command_once_and_log_its_exit_status(tmp_path):

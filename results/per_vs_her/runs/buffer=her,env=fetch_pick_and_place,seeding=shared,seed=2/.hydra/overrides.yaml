@@ -1,0 +1,7 @@
+- env=fetch_pick_and_place
+- buffer=her
+- seed=2
+- +sweep=hgr
+- budget.epochs=50
+- progress=False
+- torch_threads=1
