@@ -143,7 +143,7 @@ class RunFolder:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            holder = os.read(fd, 200).decode(errors="replace").strip() or "another process"
+            holder = _read_holder(fd)
             os.close(fd)
             raise RunFolderBusy(
                 f"{self.path} is in use by {holder} (lock {self.lock_path}): wait for that run to end, or give "
@@ -303,6 +303,11 @@ class RunFolder:
         os.replace(tmp, self.info_path)
 
 
+def _read_holder(fd: int) -> str:
+    """The holder a run.lock names (what :meth:`RunFolder.locked` writes into it)."""
+    return os.read(fd, 200).decode(errors="replace").strip() or "another process"
+
+
 def lock_holder(path: Path) -> Optional[str]:
     """Who holds the run.lock of the run folder ``path`` now (``"herlab pid N on HOST"``), or None when no live
     process does: a run whose ``run.json`` says ``running`` is training elsewhere if this names a holder, and was
@@ -315,7 +320,7 @@ def lock_holder(path: Path) -> Optional[str]:
     try:
         fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
     except BlockingIOError:
-        return os.read(fd, 200).decode(errors="replace").strip() or "another process"
+        return _read_holder(fd)
     finally:
         os.close(fd)  # releases the shared lock when it was taken
     return None

@@ -40,8 +40,6 @@ def test_every_preset_is_there():
 
 @pytest.mark.parametrize("name", PRESETS)
 def test_preset_names_its_question_source_and_precision(name):
-    from conftest import typed_cfg
-
     head = (REPO / "sweeps" / f"{name}.yaml").read_text().split("\n")[:10]
     text = "\n".join(head)
     assert text.startswith("# @package _global_")
@@ -216,8 +214,6 @@ def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
 def test_presets_run_their_seeds_worker_counts_and_precision(preset, overrides, workers, epochs, precision):
     """Each preset's workers, epochs and precision: 8 workers in bfloat16 where the precision check showed the two
     learn alike on that schedule (results/precision_check), float32 elsewhere."""
-    from conftest import typed_cfg
-
     cfg = typed_cfg([f"+sweep={preset}", *overrides])
     assert (cfg.budget.workers, cfg.budget.epochs, cfg.algo.precision) == (workers, epochs, precision)
 
