@@ -99,7 +99,7 @@ class Exploration:
         self.noise = None if base is None else VectorizedActionNoise(base, n_envs)
 
     def reset(self) -> None:
-        """Called when the envs start new episodes (the OU processes restart from their mean)."""
+        """Called when the envs start new episodes: OU processes restart (SB3's at 0, ``stationary``'s from its law)."""
         if self.noise is not None:
             self.noise.reset()
 
