@@ -36,7 +36,7 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 import pandas as pd
 
-from analysis.stats import probability_of_improvement
+from analysis.stats import pairwise_wins, probability_of_improvement
 
 DEFAULT_REPS = 50_000  # rliable's default number of bootstrap repetitions
 CONFIDENCE = 0.95
@@ -211,8 +211,8 @@ def performance_profiles(scores: Mapping[str, Sequence[Sequence[float]]], taus: 
 
 def _improvement_distribution(x: np.ndarray, y: np.ndarray, reps: int, rng: np.random.Generator) -> np.ndarray:
     """(reps,) P(X > Y) of one env's resamples, X's and Y's runs drawn independently: sum_ij cx_i cy_j S_ij / (n m),
-    S_ij = [x_i > y_j] + [x_i = y_j] / 2."""
-    wins = ((x[:, None] > y[None, :]) + 0.5 * (x[:, None] == y[None, :])) / (len(x) * len(y))
+    S_ij of :func:`analysis.stats.pairwise_wins`."""
+    wins = pairwise_wins(x, y) / (len(x) * len(y))
     out = []
     for size in _chunks(reps, len(x) + len(y)):
         cx, cy = stratified_counts([len(x), len(y)], size, rng)

@@ -49,29 +49,31 @@ def bootstrap_mean_ci(values: np.ndarray, confidence: float = 0.95, n_resamples:
     return np.quantile(means, alpha, axis=0), np.quantile(means, 1.0 - alpha, axis=0)
 
 
+# Final scores and curves are means of evaluation success rates, summed in different orders: two runs with the same
+# test successes may differ in the last bit (0.46 as 0.4600000000000001 and as 0.45999999999999996). Values closer
+# than this are equal, for a tie between runs and for a curve reaching a threshold.
+FLOAT_TOLERANCE = 1e-9
+
+
+def pairwise_wins(x: Sequence[float], y: Sequence[float]) -> np.ndarray:
+    """(n, m) S_ij = [x_i > y_j] + [x_i = y_j] / 2 for scores x (n) and y (m), equal within FLOAT_TOLERANCE."""
+    diff = np.asarray(x, dtype=float)[:, None] - np.asarray(y, dtype=float)[None, :]
+    return np.where(np.abs(diff) <= FLOAT_TOLERANCE, 0.5, (diff > 0).astype(float))
+
+
 def probability_of_improvement(x_per_task: Sequence[Sequence[float]], y_per_task: Sequence[Sequence[float]]) -> float:
-    """P(X > Y): for each task, the Mann-Whitney U of X over Y divided by n*m (ties count half), averaged over
-    tasks (rliable's definition)."""
-    per_task = []
-    for x, y in zip(x_per_task, y_per_task):
-        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-        if len(x) == 0 or len(y) == 0:
-            continue
-        greater = (x[:, None] > y[None, :]).sum()
-        ties = (x[:, None] == y[None, :]).sum()
-        per_task.append((greater + 0.5 * ties) / (len(x) * len(y)))
+    """P(X > Y): for each task, the Mann-Whitney U of X over Y divided by n*m (ties count half, see
+    :func:`pairwise_wins`), averaged over tasks (rliable's definition)."""
+    per_task = [pairwise_wins(x, y).mean() for x, y in zip(x_per_task, y_per_task) if len(x) and len(y)]
     return float(np.mean(per_task)) if per_task else float("nan")
 
 
-# Success rates are means of evaluation episodes (and curves means over seeds): a curve that reaches a threshold
-# exactly may read 0.49999999999999994 for 0.5, so "reached" allows this much below it.
-THRESHOLD_TOLERANCE = 1e-9
 # By default a run's final success averages this percentage of its last evaluations (at least one).
 FINAL_PERCENT = 10
 
 
 def steps_to_threshold(steps: Sequence[float], success: Sequence[float], threshold: float,
-                       tolerance: float = THRESHOLD_TOLERANCE) -> Optional[float]:
+                       tolerance: float = FLOAT_TOLERANCE) -> Optional[float]:
     """The first x at which the (mean) success curve reaches ``threshold`` (within ``tolerance``, so that a curve
     at 0.5 computed as 0.49999999999999994 is not reported one evaluation late); None when it never does."""
     steps, success = np.asarray(steps, dtype=float), np.asarray(success, dtype=float)

@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from analysis.aggregate import probability_of_improvement_ci
 from analysis.report import main as analysis_main
 from analysis.runs import load_runs, variant_keys
 from analysis.stats import iqm, probability_of_improvement, stratified_bootstrap_ci, steps_to_threshold
@@ -54,6 +55,14 @@ def test_probability_of_improvement():
     assert probability_of_improvement([[0.5, 0.5]], [[0.5, 0.5]]) == 0.5
     assert probability_of_improvement([[1.0, 0.0]], [[0.5]]) == 0.5
     assert probability_of_improvement([[1.0], [0.0]], [[0.0], [1.0]]) == 0.5  # averaged over tasks
+
+
+def test_runs_with_the_same_test_successes_tie_whatever_their_order():
+    # noise_algo's TD3 seed 1 runs: the same final success 0.46, means of 5 evaluations that differ in the last bit
+    x, y = np.mean([0.5, 0.4, 0.4, 0.4, 0.6]), np.mean([0.3, 0.6, 0.4, 0.6, 0.4])
+    assert x != y
+    assert probability_of_improvement([[x]], [[y]]) == probability_of_improvement([[y]], [[x]]) == 0.5
+    assert probability_of_improvement_ci([[x, x]], [[y, y]], reps=200) == (0.5, 0.5, 0.5)  # and in every resample
 
 
 def test_steps_to_threshold_is_exact():
