@@ -21,8 +21,8 @@ Definitions (all scores are success rates in [0, 1], so no normalization is need
   the mean over envs of each env's value, so every env weighs the same; with the same number of seeds in every env
   (rliable's setting) this equals the pooled value, as in rliable;
 - probability of improvement P(X > Y): per env, the Mann-Whitney U of X's runs over Y's runs / (n m), ties
-  counting half, averaged over envs (``analysis.stats.probability_of_improvement``); X and Y are resampled
-  independently within each env.
+  (equal within ``analysis.stats.FLOAT_TOLERANCE``) counting half, averaged over envs
+  (``analysis.stats.probability_of_improvement``); X and Y are resampled independently within each env.
 """
 
 from __future__ import annotations
