@@ -36,7 +36,7 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 import pandas as pd
 
-from analysis.stats import pairwise_wins, probability_of_improvement
+from analysis.stats import FLOAT_TOLERANCE, pairwise_wins, probability_of_improvement
 
 DEFAULT_REPS = 50_000  # rliable's default number of bootstrap repetitions
 CONFIDENCE = 0.95
@@ -90,10 +90,15 @@ AGGREGATORS: Dict[str, Callable[[Sequence[np.ndarray]], np.ndarray]] = {
 }
 
 
+def exceeds(scores: np.ndarray, taus: np.ndarray) -> np.ndarray:
+    """(..., n, T) [score > tau]: a score equal to tau within ``analysis.stats.FLOAT_TOLERANCE`` does not exceed it
+    (0.46 from 5 evaluations can read 0.4600000000000001)."""
+    return np.asarray(scores, dtype=float)[..., None] > np.asarray(taus, dtype=float) + FLOAT_TOLERANCE
+
+
 def profile_fractions(tasks: Sequence[np.ndarray], taus: np.ndarray = TAUS) -> np.ndarray:
-    """Fraction of runs with score > tau, for each tau (last axis), averaged over envs."""
-    taus = np.asarray(taus, dtype=float)
-    return np.mean([(task[..., :, None] > taus).mean(axis=-2) for task in tasks], axis=0)
+    """Fraction of runs with score > tau (see :func:`exceeds`), for each tau (last axis), averaged over envs."""
+    return np.mean([exceeds(task, taus).mean(axis=-2) for task in tasks], axis=0)
 
 
 # --- the stratified bootstrap --------------------------------------------------------------------------------------
@@ -194,7 +199,7 @@ def performance_profiles(scores: Mapping[str, Sequence[Sequence[float]]], taus: 
         else:
             # Between two neighbouring scores the fraction does not change with tau: bootstrap each distinct
             # column of [score > tau] once. A resample's fraction in an env is counts @ [score > tau] / n.
-            above = np.concatenate([t[:, None] > taus for t in tasks], axis=0)
+            above = np.concatenate([exceeds(t, taus) for t in tasks], axis=0)
             columns, inverse = np.unique(above, axis=1, return_inverse=True)
             blocks = np.cumsum([0] + [len(t) for t in tasks])
             weights = [columns[a:b].astype(float) / (b - a) for a, b in zip(blocks[:-1], blocks[1:])]

@@ -62,6 +62,15 @@ def test_performance_profile_fractions_by_hand():
     assert profile["low"][2] == pytest.approx(0.5) and profile["high"][2] == pytest.approx(1.0)  # A: 0, 1/2 or 1
 
 
+def test_a_score_at_tau_does_not_exceed_it_whatever_its_last_bit():
+    at_046 = np.mean([0.5, 0.4, 0.4, 0.4, 0.6])  # 0.4600000000000001
+    assert at_046 > 0.46
+    taus = np.array([0.45, 0.46])
+    assert aggregate.profile_fractions([np.array([at_046])], taus) == pytest.approx([1.0, 0.0])
+    profile = aggregate.performance_profiles({"v": [np.array([at_046, 0.2])]}, taus=taus, reps=REPS)["v"]
+    assert profile["fraction"] == pytest.approx([0.5, 0.0]) and profile["high"][1] == 0.0
+
+
 def test_probability_of_improvement_by_hand_with_ci():
     x, y = [0.9, 0.5], [0.5, 0.1]  # 0.9 beats both, 0.5 ties 0.5 and beats 0.1: (1 + 1 + 0.5 + 1) / 4
     p, low, high = aggregate.probability_of_improvement_ci([x], [y], reps=REPS)
