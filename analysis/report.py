@@ -9,6 +9,7 @@ arguments, a path that does not exist, no run folder found, or a report folder t
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -261,17 +262,26 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
         print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
         return 2
-    print(f"{len(run_set.included)} of {len(run_set.runs)} runs included; report in {out}")
-    for run in run_set.excluded:
-        print(f"  not included ({run.status}): {run.folder}: {run.reason}")
-    for run in run_set.duplicates:
-        print(f"  duplicate, counted once: {run.folder}: {run.reason}")
-    for alias, real in run_set.aliases:
-        print(f"  reached more than once, read once: {alias} is {real}")
-    for path in written:
-        print(f"  {path}")
+    lines = [f"{len(run_set.included)} of {len(run_set.runs)} runs included; report in {out}"]
+    lines += [f"  not included ({run.status}): {run.folder}: {run.reason}" for run in run_set.excluded]
+    lines += [f"  duplicate, counted once: {run.folder}: {run.reason}" for run in run_set.duplicates]
+    lines += [f"  reached more than once, read once: {alias} is {real}" for alias, real in run_set.aliases]
+    lines += [f"  {path}" for path in written]
     if run_set.excluded:
-        print(f"analysis: {len(run_set.excluded)} run(s) left out of the report (why: above and in "
-              f"{out / 'summary.md'}); exit code 1")
-        return 1
-    return 0
+        lines.append(f"analysis: {len(run_set.excluded)} run(s) left out of the report (why: above and in "
+                     f"{out / 'summary.md'}); exit code 1")
+    print_listing(lines)
+    return 1 if run_set.excluded else 0
+
+
+def print_listing(lines: Sequence[str]) -> None:
+    """Print the report's listing on stdout.
+
+    A reader that stops early (``python -m analysis DIR | head -1``) closes the pipe: the report is already written
+    by then, so the rest of the listing is dropped quietly and the exit code stays the report's.
+    """
+    try:
+        print("\n".join(lines), flush=True)
+    except BrokenPipeError:
+        # Python flushes stdout again at exit and would print a second BrokenPipeError there: point it at devnull.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -141,6 +142,23 @@ def test_bad_paths_are_refused_and_write_nothing(tmp_path):
     assert analysis_main([str(tmp_path / "missing")]) == 2
     assert analysis_main([str(tmp_path)]) == 2  # no run folders
     assert not (tmp_path / "report").exists()
+
+
+def test_a_reader_that_stops_early_gets_no_traceback_and_the_report_stays(tmp_path):
+    """`python -m analysis DIR | head -1`: the pipe is closed before the listing is printed (here, before the run
+    starts), and the report is written, the exit code is the report's, and stderr holds no BrokenPipeError."""
+    make_run(tmp_path, "a", [0.1, 0.5], seed=0)
+    make_run(tmp_path, "b", [0.3, 0.7], seed=1, status="failed")
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        analysis = subprocess.run([sys.executable, "-m", "analysis", str(tmp_path)], cwd=REPO, stdout=write_end,
+                                  stderr=subprocess.PIPE, text=True, timeout=300)
+    finally:
+        os.close(write_end)
+    assert "Error" not in analysis.stderr and "Traceback" not in analysis.stderr, analysis.stderr
+    assert analysis.returncode == 1  # one run left out, as without the pipe
+    assert (tmp_path / "report" / "summary.md").is_file()
 
 
 def test_tiny_real_sweep_end_to_end(tmp_path):
