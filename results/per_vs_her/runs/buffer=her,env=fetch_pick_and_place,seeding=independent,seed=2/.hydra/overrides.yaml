@@ -1,0 +1,8 @@
+- env=fetch_pick_and_place
+- buffer=her
+- seeding=independent
+- seed=2
+- +sweep=per_vs_her
+- budget.epochs=50
+- progress=False
+- torch_threads=1
