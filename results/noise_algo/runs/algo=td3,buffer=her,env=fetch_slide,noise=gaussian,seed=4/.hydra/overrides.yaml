@@ -1,0 +1,9 @@
+- env=fetch_slide
+- buffer=her
+- noise=gaussian
+- algo=td3
+- seed=4
+- +sweep=noise_algo
+- budget.epochs=50
+- progress=False
+- torch_threads=1

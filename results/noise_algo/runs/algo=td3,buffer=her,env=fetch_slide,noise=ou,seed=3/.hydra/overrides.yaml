@@ -1,0 +1,9 @@
+- env=fetch_slide
+- buffer=her
+- noise=ou
+- algo=td3
+- seed=3
+- +sweep=noise_algo
+- budget.epochs=50
+- progress=False
+- torch_threads=1
