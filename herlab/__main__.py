@@ -99,6 +99,8 @@ def main(cfg: DictConfig) -> float:
     if result.skipped:
         print(f"already completed with this config, skipped: {run_dir}")
     print(f"final success rate: {result.final_success_rate:.3f}")
+    if result.final_test is not None:
+        print(f"final policy over {result.final_test['episodes']} test episodes: {result.final_test['success_rate']:.3f}")
     print(f"run folder: {run_dir}")
     return objective(run_dir, config.objective_epochs)  # what an optimizing sweeper maximizes (herlab.search)
 

@@ -18,7 +18,6 @@ the updates (uniform, her) has its whole cycle of batches drawn first and their 
 
 from __future__ import annotations
 
-import contextlib
 import copy
 from dataclasses import dataclass, fields
 from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple
@@ -28,7 +27,6 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3 import DDPG, DQN, TD3
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
-from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.utils import polyak_update
 from torch.optim.adam import adam
 
@@ -61,21 +59,59 @@ def check_device(name: str) -> None:
 
 
 class Normalizer:
-    """Running mean/std of a vector (SB3's ``RunningMeanStd``), applied as clip((x - mean) / max(std, eps))."""
+    """Running mean/std of a vector, kept as OpenAI baselines' HER normalizer keeps it: sums of x and x^2 and a
+    count that starts at 1 (a pseudo-observation at 0), mean = sum / count, std = sqrt(max(eps^2, sumsq / count -
+    mean^2)); applied as clip((x - mean) / std, -clip, clip). Before any update it divides by eps, as baselines does
+    (SB3's ``RunningMeanStd`` would start at std 1 with a count of 1e-4)."""
 
     def __init__(self, size: int, eps: float, clip: float, enabled: bool = True) -> None:
-        self.stats = RunningMeanStd(shape=(size,))
         self.eps, self.clip, self.enabled = eps, clip, enabled
+        self.sum = np.zeros(size)
+        self.sumsq = np.zeros(size)
+        self.count = 1.0
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self.sum / self.count
+
+    @property
+    def std(self) -> np.ndarray:
+        return np.sqrt(np.maximum(self.eps**2, self.sumsq / self.count - self.mean**2))
 
     def update(self, x: np.ndarray) -> None:
         if self.enabled:
-            self.stats.update(x.reshape(-1, self.stats.mean.shape[0]))
+            rows = x.reshape(-1, self.sum.shape[0]).astype(np.float64)
+            self.sum += rows.sum(axis=0)
+            self.sumsq += np.square(rows).sum(axis=0)
+            self.count += len(rows)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         if not self.enabled:
             return x.astype(np.float32)
-        std = np.maximum(np.sqrt(self.stats.var), self.eps)
-        return np.clip((x - self.stats.mean) / std, -self.clip, self.clip).astype(np.float32)
+        return np.clip((x - self.mean) / self.std, -self.clip, self.clip).astype(np.float32)
+
+    def state_dict(self) -> dict:
+        return {"sum": self.sum.copy(), "sumsq": self.sumsq.copy(), "count": self.count}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.sum, self.sumsq, self.count = state["sum"].copy(), state["sumsq"].copy(), float(state["count"])
+
+
+# algo.update_order: simultaneous, the actor's and the critic's gradients both from the networks before the step
+# (OpenAI baselines' DDPG); critic_first, the critic stepped first and the actor's gradient taken through it (TD3's).
+UPDATE_ORDERS = ("simultaneous", "critic_first")
+# algo.init: xavier, Glorot-uniform weights and zero biases (baselines' tf.contrib xavier_initializer); torch, the
+# default of torch.nn.Linear (SB3's networks as SB3 builds them).
+INITS = ("xavier", "torch")
+
+
+def xavier_init(networks: Sequence[th.nn.Module]) -> None:
+    """Glorot-uniform weights and zero biases in every ``Linear`` of ``networks``."""
+    for network in networks:
+        for layer in network.modules():
+            if isinstance(layer, th.nn.Linear):
+                th.nn.init.xavier_uniform_(layer.weight)
+                th.nn.init.zeros_(layer.bias)
 
 
 # How the normalizer learns its statistics from a new episode (algo.normalizer_update).
@@ -112,12 +148,11 @@ class ObsGoalNormalizer:
         return np.concatenate([self.obs(np.clip(observation, -c, c)), self.goal(np.clip(goal, -c, c))], axis=-1)
 
     def state_dict(self) -> dict:
-        return {name: dict(vars(n.stats)) for name, n in (("obs", self.obs), ("goal", self.goal))}
+        return {"obs": self.obs.state_dict(), "goal": self.goal.state_dict()}
 
     def load_state_dict(self, state: dict) -> None:
-        for name, normalizer in (("obs", self.obs), ("goal", self.goal)):
-            for key, value in state[name].items():
-                setattr(normalizer.stats, key, value)
+        self.obs.load_state_dict(state["obs"])
+        self.goal.load_state_dict(state["goal"])
 
 
 @dataclass
@@ -201,12 +236,51 @@ class NumpyMLP:
         return h
 
 
-def matmul_precision(precision: str, device: th.device = CPU):
-    """``float32``: plain fp32. ``bfloat16``: autocast the networks' matmuls to bfloat16 (weights, optimizer state
-    and losses stay fp32); on CPUs with AMX this makes the matmuls several times faster."""
-    if precision == "bfloat16":
-        return th.autocast(device.type, dtype=th.bfloat16)
-    return contextlib.nullcontext()
+PRECISIONS = ("float32", "bfloat16")
+
+
+def cpu_flags() -> set:
+    """The CPU's feature flags as Linux lists them (/proc/cpuinfo); empty where that file is not there."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    return set(line.split(":", 1)[1].split())
+    except OSError:
+        pass
+    return set()
+
+
+def native_bfloat16() -> bool:
+    """Whether this CPU computes bfloat16 matmuls in hardware (AMX or AVX512-BF16). Without them torch emulates
+    bfloat16, measured here (AVX2 only) 12-36x slower than float32."""
+    return bool(cpu_flags() & {"amx_bf16", "avx512_bf16"})
+
+
+def check_precision(precision: str, device: str) -> None:
+    """Refuse a precision this machine would run far slower than float32, before any work starts."""
+    require(precision in PRECISIONS, "algo.precision", precision, f"one of {list(PRECISIONS)}")
+    if precision == "bfloat16" and resolve_device(device).type == "cpu":
+        require(native_bfloat16(), "algo.precision", precision,
+                f"'float32' on this CPU: it has no native bfloat16 (no AMX or AVX512-BF16; torch's CPU capability "
+                f"{th.backends.cpu.get_cpu_capability()}), where bfloat16 matmuls run 12-36x slower than float32")
+
+
+def forward(net: th.nn.Sequential, x: th.Tensor, precision: str) -> th.Tensor:
+    """``net(x)`` in float32, or with ``bfloat16`` its hidden layers' matmuls autocast to bfloat16 and its output
+    layer (the last ``Linear`` and what follows it) in float32: Q values, TD targets and errors, priorities and the
+    actor's output keep float32 resolution (a bfloat16 head would round Q = -20 to steps of 0.125)."""
+    if precision != "bfloat16":
+        return net(x)
+    head = max(i for i, layer in enumerate(net) if isinstance(layer, th.nn.Linear))
+    h = x
+    with th.autocast(x.device.type, dtype=th.bfloat16):
+        for layer in net[:head]:
+            h = layer(h)
+    h = h.float()
+    for layer in net[head:]:
+        h = layer(h)
+    return h
 
 
 def adam_step(optimizer: th.optim.Adam) -> None:
@@ -303,17 +377,18 @@ class GoalConditionedTrain(ReplayTargets):
     """
 
     action_l2: float
+    update_order: str
+    smooths_target = False  # TD3's target policy smoothing; DDPG has none
 
-    @staticmethod
-    def q_values(q_networks: Sequence[th.nn.Module], observation: th.Tensor, action: th.Tensor) -> List[th.Tensor]:
+    def q_values(self, q_networks: Sequence[th.nn.Module], observation: th.Tensor, action: th.Tensor) -> List[th.Tensor]:
         """Q_i(s, a) of each of ``q_networks`` (a critic's: one for DDPG, two for TD3), each (B, 1)."""
         state_action = th.cat([observation, action], dim=1)
-        return [q_network(state_action).float() for q_network in q_networks]
+        return [forward(q_network, state_action, self.precision) for q_network in q_networks]
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
-        with th.no_grad(), matmul_precision(self.precision, self.device):
-            next_action = self.actor_target.mu(data.next_observation).float()
-            if self.target_policy_noise > 0:  # TD3's target policy smoothing
+        with th.no_grad():
+            next_action = forward(self.actor_target.mu, data.next_observation, self.precision)
+            if self.smooths_target and self.target_policy_noise > 0:
                 smoothing = th.randn_like(next_action) * self.target_policy_noise
                 smoothing = smoothing.clamp(-self.target_noise_clip, self.target_noise_clip)
                 next_action = (next_action + smoothing).clamp(-1.0, 1.0)
@@ -329,10 +404,10 @@ class GoalConditionedTrain(ReplayTargets):
         critic_losses, actor_losses, q_means = [], [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            with matmul_precision(self.precision, self.device):
-                current_q = self.q_values(self.critic.q_networks, data.observation, data.action)
+            current_q = self.q_values(self.critic.q_networks, data.observation, data.action)
             td_errors = [q - target_q for q in current_q]
-            # IS-weighted squared TD error, summed over the critics (without prioritization every weight is 1).
+            # Seed 001 eq. (1)-(2): the IS-weighted squared TD error, summed over the critics (without prioritization
+            # every weight is 1).
             squared = [delta.pow(2) for delta in td_errors]
             if prioritized:
                 squared = [data.weight * s for s in squared]
@@ -340,7 +415,8 @@ class GoalConditionedTrain(ReplayTargets):
             critic_loss = sum(per_critic[1:], per_critic[0])
             self.critic.optimizer.zero_grad()
             critic_loss.backward()
-            adam_step(self.critic.optimizer)
+            if self.update_order == "critic_first":  # TD3's order: the actor's gradient through the stepped critic
+                adam_step(self.critic.optimizer)
             if prioritized:  # they get the mean |delta| over the critics
                 abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
                 self.replay_buffer.update_priorities(batch, abs_td.detach().cpu().numpy())
@@ -349,20 +425,22 @@ class GoalConditionedTrain(ReplayTargets):
 
             if self._n_updates % self.policy_delay == 0:
                 # The actor's gradient flows through the critic, but the critic's own weights need none: freezing
-                # them spares the weight-gradient matmuls of that backward pass.
+                # them spares the weight-gradient matmuls of that backward pass, and with update_order=simultaneous
+                # keeps the critic's gradient, taken above, as it is until both networks step.
                 for weight in critic_weights:
                     weight.requires_grad_(False)
-                with matmul_precision(self.precision, self.device):
-                    policy_action = self.actor.mu(data.observation).float()
-                    # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
-                    (q1,) = self.q_values(self.critic.q_networks[:1], data.observation, policy_action)  # Q_1 only
+                policy_action = forward(self.actor.mu, data.observation, self.precision)
+                # Seed 001 eq. (2): maximize Q(s, mu(s)); baselines adds an L2 penalty on the action.
+                (q1,) = self.q_values(self.critic.q_networks[:1], data.observation, policy_action)  # Q_1 only
                 actor_loss = -q1.mean() + self.action_l2 * policy_action.pow(2).mean()
                 self.actor.optimizer.zero_grad()
                 actor_loss.backward()
-                adam_step(self.actor.optimizer)
                 for weight in critic_weights:
                     weight.requires_grad_(True)
+                adam_step(self.actor.optimizer)
                 actor_losses.append(actor_loss.detach())
+            if self.update_order == "simultaneous":  # baselines: both gradients from the networks before the step
+                adam_step(self.critic.optimizer)
         return TrainStats(
             critic_loss=mean_of(critic_losses),
             actor_loss=mean_of(actor_losses) if actor_losses else None,
@@ -379,19 +457,21 @@ class GoalConditionedTrain(ReplayTargets):
 
 
 class HerlabDDPG(GoalConditionedTrain, DDPG):
-    """SB3's DDPG with herlab's goal-conditioned ``train()``."""
+    """SB3's DDPG with herlab's goal-conditioned ``train()``: no target smoothing, whatever SB3's defaults say."""
 
 
 class HerlabTD3(GoalConditionedTrain, TD3):
     """SB3's TD3 with herlab's goal-conditioned ``train()``."""
+
+    smooths_target = True
 
 
 class HerlabDQN(ReplayTargets, DQN):
     """SB3's DQN with herlab's goal-conditioned ``train()`` (used for bit flipping)."""
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
-        with th.no_grad(), matmul_precision(self.precision, self.device):
-            next_q = self.q_net_target.q_net(data.next_observation).float().max(dim=1, keepdim=True).values
+        with th.no_grad():
+            next_q = forward(self.q_net_target.q_net, data.next_observation, self.precision).max(dim=1, keepdim=True).values
             return self.clip_target(data.reward + (1.0 - data.done) * self.gamma * next_q)
 
     def train(self, gradient_steps: int, batch_size: int = 256) -> TrainStats:  # type: ignore[override]
@@ -401,8 +481,7 @@ class HerlabDQN(ReplayTargets, DQN):
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
             # SB3's Q-network without its Flatten feature extractor
-            with matmul_precision(self.precision, self.device):
-                current_q = self.q_net.q_net(data.observation).float().gather(1, data.action.long())
+            current_q = forward(self.q_net.q_net, data.observation, self.precision).gather(1, data.action.long())
             delta = current_q - target_q
             squared = data.weight * delta.pow(2) if prioritized else delta.pow(2)
             loss = squared.mean()
@@ -466,13 +545,23 @@ def check_algo_config(cfg: AlgoConfig) -> AlgoSpec:
     require_finite(cfg.norm_eps, "algo.norm_eps", 0.0, inclusive=False)
     require(cfg.normalizer_update in NORMALIZER_UPDATES, "algo.normalizer_update", cfg.normalizer_update,
             f"one of {list(NORMALIZER_UPDATES)}")
-    require(cfg.precision in ("float32", "bfloat16"), "algo.precision", cfg.precision, "'float32' or 'bfloat16'")
     if isinstance(cfg, ActorCriticConfig):
         require_finite(cfg.action_l2, "algo.action_l2", 0.0)
+        require(cfg.update_order in UPDATE_ORDERS, "algo.update_order", cfg.update_order, f"one of {list(UPDATE_ORDERS)}")
+        require(cfg.init in INITS, "algo.init", cfg.init, f"one of {list(INITS)}")
     if isinstance(cfg, TD3Config):
         require(cfg.policy_delay >= 1, "algo.policy_delay", cfg.policy_delay, "an integer >= 1")
         require_finite(cfg.target_policy_noise, "algo.target_policy_noise", 0.0)
         require_finite(cfg.target_noise_clip, "algo.target_noise_clip", 0.0)
+        default_clip = TD3Config().target_noise_clip
+        require(cfg.target_policy_noise > 0 or cfg.target_noise_clip == default_clip, "algo.target_noise_clip",
+                cfg.target_noise_clip, f"{default_clip} (its default) with algo.target_policy_noise=0: no smoothing "
+                "noise is drawn, so there is nothing to clip")
+    if not cfg.normalize:
+        default = type(cfg)()
+        for key in ("norm_clip", "norm_eps", "normalizer_update"):
+            require(getattr(cfg, key) == getattr(default, key), f"algo.{key}", getattr(cfg, key),
+                    f"{getattr(default, key)!r} (its default) with algo.normalize=false, which normalizes nothing")
     if isinstance(cfg, DQNConfig):
         require_finite(cfg.max_grad_norm, "algo.max_grad_norm", 0.0, inclusive=False)
     return spec
@@ -611,9 +700,16 @@ def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, explorati
     model.n_envs = 1
     model.replay_buffer = buffer
     model._setup_model()
+    if getattr(cfg, "init", "torch") == "xavier":
+        with th.no_grad():
+            xavier_init([model.actor, model.critic])
+        # the targets start as copies of the online networks (baselines' init_target_net_op)
+        model.actor_target.load_state_dict(model.actor.state_dict())
+        model.critic_target.load_state_dict(model.critic.state_dict())
     normalizer = ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
     model.normalizer = normalizer
     model.action_l2 = getattr(cfg, "action_l2", 0.0)  # dqn has no actor
+    model.update_order = getattr(cfg, "update_order", None)
     model.precision = cfg.precision
     model.target_bounds = task.return_range(cfg.gamma) if cfg.clip_target else None
     return GoalAgent(model, normalizer, exploration, task)

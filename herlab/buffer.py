@@ -24,7 +24,10 @@ from herlab.config import (
 from herlab.env import GoalTask
 from herlab.hgr import HGR_ORIGINAL_GOAL, HGR_WEIGHT_NORMS, HindsightGoalRankingBuffer, pairs_per_episode
 from herlab.per import PrioritizedReplayBuffer
-from herlab.replay import ReplayBuffer
+from herlab.replay import OVERWRITES, ReplayBuffer
+
+# The largest k: 1 - 1/(1+k) is already 1 - 1e-6, and larger k only round the relabel probability towards 1.
+MAX_K = 1_000_000
 
 
 def relabel_probability(k: int) -> float:
@@ -35,31 +38,37 @@ def relabel_probability(k: int) -> float:
 BufferBuilder = Callable[..., ReplayBuffer]
 
 
-def _uniform(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
-    return ReplayBuffer(task, cfg.size, strategy, relabel_probability=0.0, rng=rng)
+def _uniform(cfg: BufferConfig, task: GoalTask, capacity: int, strategy: str, k: int, rng,
+             total_batches: int) -> ReplayBuffer:
+    return ReplayBuffer(task, capacity, strategy, 0.0, rng, cfg.overwrite)
 
 
-def _her(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
-    return ReplayBuffer(task, cfg.size, strategy, relabel_probability=relabel_probability(k), rng=rng)
+def _her(cfg: BufferConfig, task: GoalTask, capacity: int, strategy: str, k: int, rng,
+         total_batches: int) -> ReplayBuffer:
+    return ReplayBuffer(task, capacity, strategy, relabel_probability(k), rng, cfg.overwrite)
 
 
-def _per(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
-    return PrioritizedReplayBuffer(task, cfg.size, strategy, relabel_probability(k), rng, cfg, total_batches)
+def _per(cfg: BufferConfig, task: GoalTask, capacity: int, strategy: str, k: int, rng,
+         total_batches: int) -> ReplayBuffer:
+    return PrioritizedReplayBuffer(task, capacity, strategy, relabel_probability(k), rng, cfg, total_batches)
 
 
-def _hgr(cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng, total_batches: int) -> ReplayBuffer:
-    return HindsightGoalRankingBuffer(task, cfg.size, strategy, relabel_probability(k), rng, cfg, total_batches)
+def _hgr(cfg: BufferConfig, task: GoalTask, capacity: int, strategy: str, k: int, rng,
+         total_batches: int) -> ReplayBuffer:
+    return HindsightGoalRankingBuffer(task, capacity, strategy, relabel_probability(k), rng, cfg, total_batches)
 
 
 BUFFERS: Dict[str, BufferBuilder] = {"uniform": _uniform, "her": _her, "per": _per, "hgr": _hgr}
 
 
 def build_buffer(
-    cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng: np.random.Generator, total_batches: int = 1
+    cfg: BufferConfig, task: GoalTask, strategy: str, k: int, rng: np.random.Generator, total_batches: int = 1,
+    workers: int = 1,
 ) -> ReplayBuffer:
-    """Build the buffer named by ``cfg.name``; ``total_batches`` (the run's gradient steps) sets the length of the
+    """Build the buffer named by ``cfg.name`` with room for ``workers`` x ``cfg.size`` transitions (each emulated
+    baselines worker keeps a replay of its own); ``total_batches`` (the run's gradient steps) sets the length of the
     importance-sampling schedules of prioritized buffers."""
-    return BUFFERS[cfg.name](cfg, task, strategy, k, rng, max(1, total_batches))
+    return BUFFERS[cfg.name](cfg, task, cfg.size * workers, strategy, k, rng, max(1, total_batches))
 
 
 def check_buffer_config(cfg: BufferConfig, k: int, strategy: str) -> None:
@@ -67,6 +76,14 @@ def check_buffer_config(cfg: BufferConfig, k: int, strategy: str) -> None:
     require(cfg.name in BUFFERS and type(cfg) is SCHEMAS["buffer"][cfg.name], "buffer.name", cfg.name,
             f"one of {sorted(BUFFERS)}, chosen as the option (buffer=NAME), not set as a value")
     require(cfg.size >= 1, "buffer.size", cfg.size, "an integer >= 1 (transitions)")
+    require(cfg.overwrite in OVERWRITES, "buffer.overwrite", cfg.overwrite, f"one of {list(OVERWRITES)}")
+    require(k <= MAX_K, "k", k, f"an integer in [0, {MAX_K}] (relabeled goals per real one)")
+    if cfg.name == "her":
+        require(k >= 1, "k", k, "an integer >= 1: with k=0 buffer=her relabels no goal; use buffer=uniform for "
+                "plain replay")
+    if cfg.name == "per" and k == 0:
+        require(strategy == DEFAULT_STRATEGY, "strategy", strategy, f"{DEFAULT_STRATEGY!r} (its default): with "
+                "k=0 buffer=per relabels no goal, so the strategy is not used")
     if isinstance(cfg, UniformConfig):
         # uniform replay relabels no goal: a sweep over k or strategy would run identical jobs under other names
         why = "buffer=uniform relabels no goal, so it does not use it: leave it at its default"
@@ -79,16 +96,25 @@ def check_buffer_config(cfg: BufferConfig, k: int, strategy: str) -> None:
     if isinstance(cfg, HGRConfig):
         require_finite(cfg.alpha_pair, "buffer.alpha_pair", 0.0)
         require(0.0 <= cfg.beta0_pair <= 1.0, "buffer.beta0_pair", cfg.beta0_pair, "a number in [0, 1]")
+        default = HGRConfig()
+        require(strategy != "random" or cfg.alpha_pair == default.alpha_pair, "buffer.alpha_pair", cfg.alpha_pair,
+                f"{default.alpha_pair} (its default) with strategy=random: random goals come from the whole buffer, "
+                "so no (transition, goal) pair is ranked")
+        require(strategy != "random" or cfg.beta0_pair == default.beta0_pair, "buffer.beta0_pair",
+                cfg.beta0_pair, f"{default.beta0_pair} (its default) with strategy=random, which ranks no pair")
+        require(cfg.alpha_pair != 0 or cfg.beta0_pair == default.beta0_pair, "buffer.beta0_pair", cfg.beta0_pair,
+                f"{default.beta0_pair} (its default) with buffer.alpha_pair=0: pairs are then drawn uniformly and "
+                "their IS term is 1 whatever beta0_pair is")
         require(cfg.original_goal in HGR_ORIGINAL_GOAL, "buffer.original_goal", cfg.original_goal,
                 f"one of {list(HGR_ORIGINAL_GOAL)}")
         require(cfg.weight_norm in HGR_WEIGHT_NORMS, "buffer.weight_norm", cfg.weight_norm,
                 f"one of {list(HGR_WEIGHT_NORMS)}")
 
 
-def memory_bytes(cfg: BufferConfig, task: GoalTask, strategy: str) -> int:
-    """What the buffer of ``cfg`` allocates for ``task``, computed without allocating it."""
+def memory_bytes(cfg: BufferConfig, task: GoalTask, strategy: str, workers: int = 1) -> int:
+    """What the buffer of ``cfg`` allocates for ``task`` and ``workers``, computed without allocating it."""
     T = task.max_steps
-    slots = max(1, cfg.size // T)
+    slots = max(1, cfg.size * workers // T)
     per_slot = 4 * ((T + 1) * (task.obs_dim + task.goal_dim) + T * (task.goal_dim + task.action_dim)) + 8
     total = slots * per_slot
     if isinstance(cfg, PERConfig):  # sum and min trees over every transition slot, float64, padded to 2^n

@@ -69,12 +69,19 @@ class AlgoConfig:
     normalizer_update: str = "relabeled"
     # clip the TD target to the return range of the task's rewards (conf/README.md, target clipping)
     clip_target: bool = True
-    precision: str = "float32"  # float32 | bfloat16 (autocast matmuls in the train step; fast on AMX CPUs)
+    # float32 | bfloat16: the hidden layers' matmuls of the train step autocast to bfloat16, the output layers (Q,
+    # targets, TD errors, priorities) in float32; refused on CPUs without native bfloat16 (AMX or AVX512-BF16)
+    precision: str = "float32"
 
 
 @dataclass
 class ActorCriticConfig(AlgoConfig):
     action_l2: float = 1.0  # weight of mean(pi(s)^2) in the actor loss
+    # simultaneous: actor and critic gradients both from the networks before the step (baselines' DDPG);
+    # critic_first: the critic is stepped, then the actor's gradient taken through it (TD3's order)
+    update_order: str = "simultaneous"
+    # xavier: Glorot-uniform weights, zero biases (baselines); torch: torch.nn.Linear's default (SB3's networks)
+    init: str = "xavier"
 
 
 @dataclass
@@ -89,6 +96,7 @@ class TD3Config(ActorCriticConfig):
     """TD3 (Fujimoto et al. 2018) on the DDPG+HER defaults."""
 
     name: str = "td3"
+    update_order: str = "critic_first"  # as TD3's authors' code updates
     policy_delay: int = 2  # actor updated every policy_delay critic updates
     target_policy_noise: float = 0.2  # std of the target policy smoothing noise
     target_noise_clip: float = 0.5  # clip of that noise
@@ -111,7 +119,10 @@ class BufferConfig:
     """What every replay buffer takes."""
 
     name: str = MISSING
-    size: int = 1_000_000  # capacity in transitions
+    size: int = 1_000_000  # capacity in transitions, per worker (budget.workers): N workers keep N x size
+    # when full, a new episode overwrites: random, a slot drawn uniformly (baselines' replay buffer); oldest, the
+    # slot written longest ago (a ring)
+    overwrite: str = "random"
 
 
 @dataclass
@@ -270,10 +281,15 @@ class BudgetConfig:
     """How long a run trains: epochs x cycles x (episodes, then batches), then eval episodes each epoch.
 
     ``workers`` emulates the N MPI workers of OpenAI baselines (the HER paper's code) in one process: each worker
-    collects ``episodes_per_cycle`` episodes per cycle, takes its gradient on its own ``batch_size`` transitions and
-    the gradients are averaged, and each runs ``eval_episodes`` test episodes. The mean of N workers' mean losses
-    over ``batch_size`` transitions each is the mean loss over their union, so one learner taking each gradient step
-    on N x ``batch_size`` transitions follows the same schedule (herlab/README.md, workers).
+    collects ``episodes_per_cycle`` episodes per cycle into a replay of ``buffer.size`` transitions, takes its
+    gradient on its own ``batch_size`` transitions, and the gradients are summed (MPI Adam); each runs
+    ``eval_episodes`` test episodes. One learner here keeps N x ``buffer.size`` transitions and takes each gradient
+    step on N x ``batch_size`` of them: the mean of N workers' mean losses is the mean loss over their union, and
+    the sum of N gradients is N times that mean's gradient, which Adam's update m / sqrt(v) does not see (up to its
+    epsilon of 1e-8), so the schedule is the same (herlab/README.md, workers).
+
+    ``final_test_episodes``: after the last epoch the final policy runs this many test episodes (all workers
+    together), recorded in run.json as ``final_test`` (seed 002's Table 1 measure: 50); 0 runs none.
     """
 
     epochs: int = MISSING
@@ -283,6 +299,7 @@ class BudgetConfig:
     batch_size: int = MISSING  # per worker
     eval_episodes: int = MISSING  # per worker
     workers: int = 1
+    final_test_episodes: int = 0
 
     @property
     def cycle_episodes(self) -> int:
@@ -351,7 +368,16 @@ NON_RESULT_KEYS = ("progress", "torch_threads", "checkpoint", "vector_env", "res
 # Keys added to a schema after runs were made with it, each with the value at which a run behaves as runs made before
 # the key existed. At that value the key is left out of the run hashes (herlab.run_folder), so the folders of earlier
 # runs still continue, extend or skip under the code that added it. (group, key) -> neutral value.
-ADDED_KEYS = {("env", "fixed_goal"): False, ("env", "fixed_goal_seed"): 0, ("env", "dense_reward"): "distance"}
+# A saved config without one of them is read (:func:`from_saved`) at that value too.
+ADDED_KEYS = {
+    ("env", "fixed_goal"): False,
+    ("env", "fixed_goal_seed"): 0,
+    ("env", "dense_reward"): "distance",
+    ("algo", "update_order"): "critic_first",
+    ("algo", "init"): "torch",
+    ("buffer", "overwrite"): "oldest",
+    ("budget", "final_test_episodes"): 0,
+}
 
 
 # The schema of every option of every group with more than one schema: conf/<group>/<option>.yaml names
@@ -415,8 +441,14 @@ def from_saved(saved: dict) -> Config:
                     del node["random_goal"]
             else:
                 option = node["name"]
+            schema_keys = typing.get_type_hints(options[option])
+            node = {**{key: neutral for (g, key), neutral in ADDED_KEYS.items() if g == group and key in schema_keys},
+                    **node}
             groups[group] = OmegaConf.merge(OmegaConf.structured(options[option]), node)
         rest = {key: value for key, value in saved.items() if key not in SCHEMAS}
+        if "budget" in rest:  # the budget has one schema: the keys it gained since the run was saved
+            rest["budget"] = {**{key: neutral for (g, key), neutral in ADDED_KEYS.items() if g == "budget"},
+                              **rest["budget"]}
         merged = OmegaConf.merge(OmegaConf.structured(Config), rest, groups)
         return OmegaConf.to_object(merged)
     except (KeyError, TypeError, AttributeError, ValueError, omegaconf_errors.OmegaConfBaseException) as err:

@@ -137,6 +137,8 @@ def check_env_config(cfg: EnvConfig, discrete_algo: bool) -> None:
     require(isinstance(cfg, FetchConfig), "env", cfg.name, "an option of conf/env")
     require(cfg.id != BIT_FLIPPING_ID, "env.id", cfg.id, "a gymnasium id; bit flipping is env=bit_flip")
     require(0 <= cfg.fixed_goal_seed < 2**32, "env.fixed_goal_seed", cfg.fixed_goal_seed, "an integer in [0, 2^32)")
+    require(cfg.fixed_goal or cfg.fixed_goal_seed == 0, "env.fixed_goal_seed", cfg.fixed_goal_seed,
+            "0 (its default) without env.fixed_goal=true: it picks the fixed goal and is not used otherwise")
     _register_robotics()
     try:
         spec = gym.spec(cfg.id)

@@ -50,7 +50,7 @@ class PrioritizedBuffer(ReplayBuffer):
         cfg: BufferConfig,
         total_batches: int,
     ) -> None:
-        super().__init__(task, capacity, strategy, relabel_probability, rng)
+        super().__init__(task, capacity, strategy, relabel_probability, rng, cfg.overwrite)
         self.cfg, self.total_batches = cfg, total_batches
         self.alpha, self.eps = cfg.alpha, cfg.eps
         self.beta = AnnealedExponent(cfg.beta0, total_batches)

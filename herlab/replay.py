@@ -2,7 +2,8 @@
 
 Storage is episode-major: slot n holds one episode's states s_0..s_L, achieved goals, desired goals and actions, so
 that a strategy can look up any state of the same episode and a prioritized buffer can keep per-episode data. The
-buffer is a ring over episodes: when full, the oldest episode's slot is overwritten.
+buffer fills its slots in order; once full, a new episode overwrites a slot drawn uniformly at random (``overwrite=
+random``, what OpenAI baselines' replay buffer does) or the oldest episode's (``oldest``, a ring).
 
 Every buffer answers the same two calls, so the trainer never asks which buffer it drives:
 
@@ -23,6 +24,8 @@ import numpy as np
 
 from herlab.env import GoalTask
 from herlab.strategy import STRATEGIES
+
+OVERWRITES = ("random", "oldest")  # buffer.overwrite
 
 
 @dataclass
@@ -88,6 +91,7 @@ class ReplayBuffer:
     :param relabel_probability: fraction of sampled transitions whose goal is replaced; 1 - 1/(1+k) for HER,
         0 for plain replay
     :param rng: the run's numpy generator
+    :param overwrite: which slot a new episode takes once the buffer is full: ``random`` or ``oldest``
     """
 
     # Whether a batch's draw depends on the priorities sent back after earlier updates (PER, HGR).
@@ -100,9 +104,13 @@ class ReplayBuffer:
         strategy: str,
         relabel_probability: float,
         rng: np.random.Generator,
+        overwrite: str = "oldest",
     ) -> None:
         if not 0.0 <= relabel_probability <= 1.0:
             raise ValueError(f"relabel_probability must be in [0, 1], got {relabel_probability}")
+        if overwrite not in OVERWRITES:
+            raise ValueError(f"overwrite must be one of {OVERWRITES}, got {overwrite!r}")
+        self.overwrite = overwrite
         self.task = task
         self.max_steps = task.max_steps
         self.n_slots = max(1, capacity // task.max_steps)
@@ -124,11 +132,12 @@ class ReplayBuffer:
     # -- storing -----------------------------------------------------------------------------------------------
 
     def add_episode(self, episode: Episode) -> int:
-        """Store a whole episode; returns its slot. Overwrites the oldest episode when full."""
+        """Store a whole episode; returns its slot. When full, overwrites a random or the oldest episode."""
         L = episode.length
         if not 1 <= L <= self.max_steps:
             raise ValueError(f"episode length {L} is outside [1, {self.max_steps}]")
-        slot = self.next_slot
+        full = self.n_episodes == self.n_slots
+        slot = int(self.rng.integers(self.n_slots)) if full and self.overwrite == "random" else self.next_slot
         self.n_transitions += L - self.lengths[slot]
         self.observation[slot, : L + 1] = episode.observation
         self.achieved_goal[slot, : L + 1] = episode.achieved_goal

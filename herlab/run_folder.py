@@ -18,7 +18,9 @@ import hashlib
 import json
 import logging
 import os
+import platform
 import socket
+import subprocess
 import traceback
 from datetime import datetime, timezone
 from importlib import metadata
@@ -43,7 +45,11 @@ METRICS_COLUMNS = (
     "q_mean",
     "wall_s",
 )
-VERSIONED_PACKAGES = ("herlab", "torch", "stable-baselines3", "gymnasium", "gymnasium-robotics", "mujoco", "hydra-core")
+VERSIONED_PACKAGES = ("herlab", "torch", "numpy", "stable-baselines3", "gymnasium", "gymnasium-robotics", "mujoco",
+                      "hydra-core")
+# What a segment of a run (its start, each resume) ran on: a run repeats digit for digit only where all of these
+# and the versions are the same.
+SEGMENT_KEYS = ("cpu", "cpu_capability", "torch_threads", "device")
 CONFIG_COPY = "config.yaml"
 LOCK = "run.lock"
 RESTART_HINT = "rerun with restart=true to train this run from scratch"
@@ -104,6 +110,37 @@ def package_versions() -> dict:
         except metadata.PackageNotFoundError:
             versions[name] = None
     return versions
+
+
+def cpu_model() -> str:
+    """The CPU's model name with its family and model numbers as Linux reports them (``/proc/cpuinfo``; a virtual
+    machine may name only the vendor, e.g. "AMD EPYC (family 25, model 1)"), else what Python's platform module
+    says."""
+    fields = {}
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                key = key.strip()
+                if key in ("model name", "cpu family", "model") and key not in fields:
+                    fields[key] = value.strip()
+                if not line.strip() and fields:
+                    break  # the first processor's block is enough
+    except OSError:
+        pass
+    if "model name" not in fields:
+        return platform.processor() or platform.machine()
+    numbers = f" (family {fields.get('cpu family')}, model {fields.get('model')})" if "model" in fields else ""
+    return fields["model name"] + numbers
+
+
+def segment(cfg) -> dict:
+    """What this session of a run trains on: the CPU, torch's CPU capability (the kernels it picks), the torch
+    threads and the device."""
+    import torch  # here, not at the top: analysis reads run folders without torch
+
+    return {"cpu": cpu_model(), "cpu_capability": torch.backends.cpu.get_cpu_capability(),
+            "torch_threads": cfg.torch_threads, "device": cfg.device}
 
 
 def _now() -> str:
@@ -217,8 +254,8 @@ class RunFolder:
             "epochs": cfg.budget.epochs,
             "epochs_completed": 0,
             "seed": cfg.seed,
-            "torch_threads": cfg.torch_threads,
-            "device": cfg.device,
+            **segment(cfg),
+            "commit": git_commit(),
             "config_hash": digest,
             "identity_hash": identity,
             "started": _now(),
@@ -248,19 +285,21 @@ class RunFolder:
             )
         self.info.update(status="running", epochs=cfg.budget.epochs, epochs_completed=rows, config_hash=digest,
                          identity_hash=identity, error=None, finished=None, final_success_rate=None)
-        # A resumed run may continue with other threads or another device than it started with: each resume
-        # records its own, so run.json never claims the first segment's for the whole run. Either changes the
-        # floating-point rounding of the gradient steps (2 threads split a product's sums differently from 1), so
-        # the run goes on as a sample of the same config but no longer digit for digit as an uninterrupted run.
+        # A resumed run may continue on another CPU, with other threads or another device than it started with:
+        # each resume records its own, so run.json never claims the first segment's for the whole run. Each of
+        # them changes the floating-point rounding of the gradient steps (2 threads split a product's sums
+        # differently from 1, AVX-512 kernels from AVX2 ones), so the run goes on as a sample of the same config
+        # but no longer digit for digit as an uninterrupted run.
+        now = segment(cfg)
         previous = (self.info.get("resumed") or [self.info])[-1]
-        changed = [f"{key} {previous.get(key)} -> {getattr(cfg, key)}" for key in ("torch_threads", "device")
-                   if key in previous and previous[key] != getattr(cfg, key)]
+        changed = [f"{key} {previous.get(key)} -> {now[key]}" for key in SEGMENT_KEYS
+                   if key in previous and previous[key] != now[key]]
         if changed:
             log.warning("%s continues with %s: the same config, but its numbers from epoch %d on differ from an "
-                        "uninterrupted run's in their rounding (set them as before to continue it exactly)",
+                        "uninterrupted run's in their rounding (continue it where it ran to repeat it exactly)",
                         self.path, ", ".join(changed), rows)
-        self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows,
-                                                    "torch_threads": cfg.torch_threads, "device": cfg.device})
+        self.info.setdefault("resumed", []).append({"at": _now(), "epochs_completed": rows, **now,
+                                                    "commit": git_commit()})
         self.info["versions"] = package_versions()
         self._write_info()
 
@@ -280,8 +319,11 @@ class RunFolder:
         self.info["epochs_completed"] = int(row["epoch"]) + 1
         self._write_info()
 
-    def complete(self, final_success_rate: float, epochs: int) -> None:
+    def complete(self, final_success_rate: float, epochs: int, final_test: Optional[dict] = None) -> None:
+        """Mark the run completed; ``final_test`` is the final policy's test (episodes, success_rate), if it ran."""
         self.info.update(status="completed", final_success_rate=final_success_rate, finished=_now())
+        if final_test is not None:
+            self.info["final_test"] = final_test
         self._write_info()
 
     def fail(self, err: BaseException) -> None:
@@ -306,6 +348,20 @@ class RunFolder:
 def _read_holder(fd: int) -> str:
     """The holder a run.lock names (what :meth:`RunFolder.locked` writes into it)."""
     return os.read(fd, 200).decode(errors="replace").strip() or "another process"
+
+
+def git_commit() -> Optional[str]:
+    """The commit of herlab's own checkout (an editable install), with ``+dirty`` when its tracked files differ;
+    None where herlab is not a git checkout."""
+    here = Path(__file__).resolve().parent.parent
+    try:
+        commit = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return commit + ("+dirty" if dirty else "")
 
 
 def lock_holder(path: Path) -> Optional[str]:

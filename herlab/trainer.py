@@ -188,6 +188,7 @@ class RunResult:
     run_dir: Path
     epochs: int
     skipped: bool = False  # completed before, with the same config
+    final_test: Optional[dict] = None  # the final policy's test (budget.final_test_episodes), if it ran
 
 
 def build_learner(cfg: Config, seeds: Seeds):
@@ -198,7 +199,7 @@ def build_learner(cfg: Config, seeds: Seeds):
     rng = np.random.default_rng(seeds.numpy)
     budget = cfg.budget
     total_batches = budget.epochs * budget.cycles * budget.batches_per_cycle
-    buffer = build_buffer(cfg.buffer, task, cfg.strategy.name, cfg.k, rng, total_batches)
+    buffer = build_buffer(cfg.buffer, task, cfg.strategy.name, cfg.k, rng, total_batches, workers=budget.workers)
     action_dim = int(task.action_space.n) if discrete else task.action_dim
     exploration = Exploration(cfg.noise, action_dim, discrete, rng, n_envs=cfg.envs)
     agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch, device=cfg.device)
@@ -265,6 +266,16 @@ class Trainer:
         )
         self.epoch += 1
         return row
+
+    def final_test(self) -> Optional[dict]:
+        """``budget.final_test_episodes`` deterministic test episodes of the final policy (seed 002's Table 1
+        measure), on the eval envs after the last epoch's: its success rate and episodes, or None for 0 episodes.
+        It runs after the last checkpoint, so a run extended later trains on exactly as if it had not run."""
+        n = self.cfg.budget.final_test_episodes
+        if n == 0:
+            return None
+        evals = [e.success for e in collect_episodes(self.eval_env, self.agent, self.task, n, False)]
+        return {"episodes": n, "success_rate": float(np.mean(evals)), "after_epochs": self.epoch}
 
     def state_dict(self) -> dict:
         return {
@@ -417,7 +428,7 @@ def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
         raise
     finally:
         trainer.close()
-    folder.complete(result.final_success_rate, result.epochs)
+    folder.complete(result.final_success_rate, result.epochs, result.final_test)
     return result
 
 
@@ -492,7 +503,8 @@ def _fit(trainer: Trainer, folder: RunFolder, checkpoint_path: Path, digest: str
     bar.close()
     if trainer.epoch > 0 and math.isnan(success_rate):
         success_rate = folder.last_success_rate()
-    return RunResult(final_success_rate=success_rate, run_dir=folder.path, epochs=budget.epochs)
+    return RunResult(final_success_rate=success_rate, run_dir=folder.path, epochs=budget.epochs,
+                     final_test=trainer.final_test())
 
 
 def _mean(values: List[float]) -> Optional[float]:

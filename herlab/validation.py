@@ -29,6 +29,8 @@ def validate(cfg: Config) -> None:
     """Refuse what a type cannot express. Raises :class:`ConfigError` naming key, value and what is allowed."""
     require(0 <= cfg.seed < SEED_LIMIT, "seed", cfg.seed, f"an integer in [0, 2^32) = [0, {SEED_LIMIT})")
     require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
+    require(cfg.budget.final_test_episodes >= 0, "budget.final_test_episodes", cfg.budget.final_test_episodes,
+            "an integer >= 0 (test episodes of the final policy; 0: none)")
     require(cfg.torch_threads is None or cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads,
             "an integer >= 1 or null")
     require(cfg.n_envs is None or cfg.n_envs >= 1, "n_envs", cfg.n_envs,
@@ -51,6 +53,7 @@ def validate(cfg: Config) -> None:
 
     algo.check_device(cfg.device)
     spec = algo.check_algo_config(cfg.algo)
+    algo.check_precision(cfg.algo.precision, cfg.device)
     strategy.check_strategy_config(cfg.strategy)
     logger.check_logger_config(cfg.logger)
     noise.check_noise_config(cfg.noise, discrete=spec.discrete)
@@ -69,7 +72,8 @@ def check_memory(cfg: Config, task: env.GoalTask) -> None:
     """Refuse a run that could only end in an out-of-memory error, saying what it would need."""
     # key -> (its value, the bytes it costs)
     needs = {
-        "buffer.size": (cfg.buffer.size, buffer.memory_bytes(cfg.buffer, task, cfg.strategy.name)),
+        "buffer.size": (cfg.buffer.size,
+                        buffer.memory_bytes(cfg.buffer, task, cfg.strategy.name, cfg.budget.workers)),
         "algo.net_arch": (cfg.algo.net_arch, algo.network_bytes(cfg.algo, task)),
         "budget.batch_size": (cfg.budget.batch_size, algo.batch_bytes(cfg.algo, task, cfg.budget.update_batch_size)),
     }

@@ -8,6 +8,7 @@ import torch as th
 from stable_baselines3 import DDPG, DQN, TD3
 
 import herlab.algo
+import herlab.config
 from herlab.algo import ALGOS, HerlabDDPG, HerlabDQN, HerlabTD3, Normalizer, build_agent
 from herlab.replay import ReplayBuffer
 from herlab.config import AlgoConfig, NoNoiseConfig
@@ -147,7 +148,7 @@ def test_action_l2_penalty_enters_the_actor_loss():
     for weight in (0.0, 1000.0):
         agent, _ = agent_for("ddpg", action_l2=weight)
         losses[weight] = agent.train(n_batches=1, batch_size=64).actor_loss
-    assert losses[1000.0] > losses[0.0] + 1.0
+    assert losses[1000.0] > losses[0.0] + 0.3  # mean(pi(s)^2) is about 1e-3 at the Xavier start
 
 
 def test_normalizer_matches_running_mean_std_and_clips():
@@ -248,17 +249,26 @@ def reference_train(model, n_batches: int, batch_size: int) -> None:
             current = model.critic(data.observation, data.action)
         loss = sum((data.weight * (q - target).pow(2)).mean() for q in current)
         optimizer = model.policy.optimizer if isinstance(model, HerlabDQN) else model.critic.optimizer
-        optimizer.zero_grad()
-        loss.backward()
-        if isinstance(model, HerlabDQN):
-            th.nn.utils.clip_grad_norm_(model.policy.parameters(), model.max_grad_norm)
-        optimizer.step()
-        if not isinstance(model, HerlabDQN) and model._n_updates % model.policy_delay == 0:
+        actor_step = not isinstance(model, HerlabDQN) and model._n_updates % model.policy_delay == 0
+
+        def actor_gradient():
             action = model.actor(data.observation)
             actor_loss = -model.critic.q1_forward(data.observation, action).mean()
             actor_loss = actor_loss + model.action_l2 * action.pow(2).mean()
             model.actor.optimizer.zero_grad()
             actor_loss.backward()
+
+        simultaneous = getattr(model, "update_order", None) == "simultaneous"
+        if actor_step and simultaneous:  # baselines: the actor's gradient through the critic before its step
+            actor_gradient()
+        optimizer.zero_grad()  # also drops what the actor's backward left in the critic
+        loss.backward()
+        if isinstance(model, HerlabDQN):
+            th.nn.utils.clip_grad_norm_(model.policy.parameters(), model.max_grad_norm)
+        optimizer.step()
+        if actor_step:
+            if not simultaneous:
+                actor_gradient()
             model.actor.optimizer.step()
 
 
@@ -349,9 +359,22 @@ def test_normalizer_learns_from_relabeled_transitions_by_default(relabel_probabi
         episode = line_episode(50)
         normalizer.update(episode, buffer, buffer.add_episode(episode))
     # a future goal of t ~ U{0..49} is s_i, i ~ U{t+1..50}: E[i] = (51 + 24.5) / 2 = 37.75
-    relabeled_share = (normalizer.goal.stats.mean[0] + 100.0) / (100.0 + 37.75)
+    relabeled_share = (normalizer.goal.mean[0] + 100.0) / (100.0 + 37.75)
     assert abs(relabeled_share - relabel_probability) < 0.02
-    assert abs(normalizer.obs.stats.mean[0] - 24.5) < 0.5  # s_0 .. s_49, never s_50
+    assert abs(normalizer.obs.mean[0] - 24.5) < 0.5  # s_0 .. s_49, never s_50
+
+
+def test_normalizer_starts_as_baselines_with_a_count_of_one():
+    """baselines' Normalizer: sums of x and x^2 and a count that starts at 1 (SB3's RunningMeanStd starts at a
+    count of 1e-4 with var 1): before any data it divides by eps; after x = 3 its mean is 3 / 2, its variance
+    9 / 2 - 9 / 4."""
+    norm = Normalizer(1, eps=0.01, clip=1e9)
+    assert norm(np.array([[1.0]]))[0, 0] == pytest.approx(100.0)  # (1 - 0) / eps
+    norm.update(np.array([[3.0]]))
+    assert norm.mean[0] == pytest.approx(1.5) and norm.std[0] == pytest.approx(np.sqrt(4.5 - 2.25))
+    restored = Normalizer(1, eps=0.01, clip=1e9)
+    restored.load_state_dict(norm.state_dict())
+    assert restored.mean[0] == norm.mean[0] and restored.std[0] == norm.std[0]
 
 
 def test_normalizer_episode_rule_folds_in_the_raw_episode():
@@ -361,8 +384,9 @@ def test_normalizer_episode_rule_folds_in_the_raw_episode():
     normalizer = herlab.algo.ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
     episode = line_episode(50)
     normalizer.update(episode, buffer, buffer.add_episode(episode))
-    assert normalizer.obs.stats.mean[0] == pytest.approx(25.0, abs=1e-3)  # s_0 .. s_50
-    assert normalizer.goal.stats.mean[0] == pytest.approx((-100.0 * 50 + sum(range(1, 51))) / 100, abs=1e-3)
+    # baselines' count starts at 1, a pseudo-observation at 0: mean = sum / (n + 1)
+    assert normalizer.obs.mean[0] == pytest.approx(sum(range(51)) / 52, abs=1e-9)  # s_0 .. s_50
+    assert normalizer.goal.mean[0] == pytest.approx((-100.0 * 50 + sum(range(1, 51))) / 101, abs=1e-9)
 
 
 @pytest.mark.parametrize("algo", ["ddpg", "dqn"])
@@ -423,3 +447,114 @@ def test_devices_are_checked_before_any_work():
         with pytest.raises(ConfigError, match="device='cuda' is not allowed: .*no CUDA device"):
             typed_cfg(["device=cuda"])
         assert herlab.algo.resolve_device(typed_cfg().device) == th.device("cpu")
+
+
+# -- precision ---------------------------------------------------------------------------------------------------
+
+
+def critic_at(q_value: float, width: int = 256) -> th.nn.Sequential:
+    """A 3 x ``width`` ReLU critic whose output sits near ``q_value`` (its head's bias), as a trained critic of a
+    task with returns of -1/(1-gamma) does."""
+    th.manual_seed(0)
+    net = th.nn.Sequential(th.nn.Linear(32, width), th.nn.ReLU(), th.nn.Linear(width, width), th.nn.ReLU(),
+                           th.nn.Linear(width, 1))
+    with th.no_grad():
+        net[-1].weight.mul_(0.1)
+        net[-1].bias.fill_(q_value)
+    return net
+
+
+def test_bfloat16_keeps_q_values_targets_and_td_errors_at_float32_resolution():
+    """At Q = -20 bfloat16 can only say -20, -19.875, ...: a bfloat16 head gave a batch of 256 two distinct Q
+    values. herlab keeps each network's output layer in float32, so Q, y and delta keep float32's resolution."""
+    net = critic_at(-20.0)
+    x = th.randn(256, 32, generator=th.Generator().manual_seed(1))
+    with th.no_grad():
+        exact = net(x)
+        mixed = herlab.algo.forward(net, x, "bfloat16")
+        with th.autocast("cpu", dtype=th.bfloat16):  # the whole network autocast, as herlab once did
+            whole = net(x).float()
+    assert mixed.dtype == th.float32
+    assert len(th.unique(whole)) <= 8  # the rounding this test is about: steps of 0.125
+    assert len(th.unique(mixed)) > 200
+    assert (mixed - exact).abs().max() < 0.05  # hidden-layer rounding only, well under a bfloat16 step at -20
+    reward, gamma = -th.ones(256, 1), 0.98
+    target, target_exact = reward + gamma * mixed, reward + gamma * exact
+    assert len(th.unique(target)) > 200 and (target - target_exact).abs().max() < 0.05
+    td_error = mixed.flip(0) - target  # another row's Q against this row's target
+    assert len(th.unique(td_error)) > 200
+
+
+def test_float32_forward_is_the_network_itself():
+    net = critic_at(-5.0)
+    x = th.randn(64, 32)
+    assert th.equal(herlab.algo.forward(net, x, "float32"), net(x))
+
+
+def test_bfloat16_is_refused_on_a_cpu_without_native_bfloat16(monkeypatch):
+    """The capability is faked, so the test runs alike on every machine."""
+    monkeypatch.setattr(herlab.algo, "cpu_flags", lambda: {"avx2", "fma"})
+    with pytest.raises(herlab.config.ConfigError) as err:
+        typed_cfg(["algo.precision=bfloat16", "device=cpu"])
+    message = str(err.value)
+    assert "algo.precision='bfloat16'" in message and "'float32'" in message
+    assert th.backends.cpu.get_cpu_capability() in message  # what this CPU has
+    for native in ("amx_bf16", "avx512_bf16"):
+        monkeypatch.setattr(herlab.algo, "cpu_flags", lambda native=native: {"avx2", native})
+        assert typed_cfg(["algo.precision=bfloat16", "device=cpu"]).algo.precision == "bfloat16"
+
+
+@pytest.mark.parametrize("preset", ["her_vs_ddpg", "strategies", "k", "shaped", "per_vs_her", "hgr", "noise_algo"])
+def test_no_preset_trains_in_bfloat16(preset):
+    """Until float32 and the fixed bfloat16 are shown to learn alike, every preset trains in float32."""
+    for env in ("fetch_push", "fetch_slide", "fetch_pick_and_place"):
+        assert typed_cfg([f"+sweep={preset}", f"env={env}"]).algo.precision == "float32", env
+
+
+# -- DDPG as baselines computes it -----------------------------------------------------------------------------
+
+
+def test_ddpg_takes_both_gradients_from_the_networks_before_the_step():
+    """update_order=simultaneous (DDPG's default): the actor's first step is the same whether or not the critic
+    steps in between; critic_first (TD3's order) takes the actor's gradient through the stepped critic."""
+    def actor_after_one_step(order, critic_lr):
+        agent, _ = agent_for("ddpg", update_order=order)
+        for group in agent.model.critic.optimizer.param_groups:
+            group["lr"] = critic_lr
+        agent.train(n_batches=1, batch_size=64)
+        return [p.detach().clone() for p in agent.model.actor.parameters()]
+
+    simultaneous = actor_after_one_step("simultaneous", 1e-3)
+    assert all(th.equal(a, b) for a, b in zip(simultaneous, actor_after_one_step("simultaneous", 0.5)))
+    critic_first = actor_after_one_step("critic_first", 0.5)
+    assert not all(th.equal(a, b) for a, b in zip(simultaneous, critic_first))
+    assert typed_cfg([]).algo.update_order == "simultaneous"
+    assert typed_cfg(["algo=td3"]).algo.update_order == "critic_first"
+
+
+def test_xavier_initialisation_with_zero_biases_and_targets_equal_to_the_online_networks():
+    agent, _ = agent_for("ddpg")
+    model = agent.model
+    for net in (model.actor, model.critic):
+        for layer in (m for m in net.modules() if isinstance(m, th.nn.Linear)):
+            fan_in, fan_out = layer.weight.shape[1], layer.weight.shape[0]
+            bound = (6.0 / (fan_in + fan_out)) ** 0.5  # Glorot uniform
+            assert layer.weight.abs().max() <= bound and layer.weight.abs().max() > 0.9 * bound
+            assert th.count_nonzero(layer.bias) == 0
+    for online, target in ((model.actor, model.actor_target), (model.critic, model.critic_target)):
+        assert all(th.equal(a, b) for a, b in zip(online.parameters(), target.parameters()))
+    torch_init, _ = agent_for("ddpg", init="torch")
+    assert any(th.count_nonzero(layer.bias) > 0 for layer in torch_init.model.actor.modules()
+               if isinstance(layer, th.nn.Linear))
+
+
+def test_ddpg_never_smooths_its_target_whatever_sb3_sets():
+    """SB3's DDPG is a TD3 whose target_policy_noise is 0; herlab's DDPG has no smoothing branch at all, so a change
+    of SB3's default could not switch it on."""
+    agent, buffer = agent_for("ddpg")
+    data = herlab.algo.to_tensors([buffer.sample(64)], agent.normalizer)
+    plain = agent.model.td_target(data)
+    agent.model.target_policy_noise, agent.model.target_noise_clip = 0.5, 0.5
+    state = th.get_rng_state()
+    assert th.equal(agent.model.td_target(data), plain)
+    assert th.equal(th.get_rng_state(), state)  # no noise drawn

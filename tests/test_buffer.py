@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from herlab.buffer import BUFFERS, build_buffer, relabel_probability
+from herlab.buffer import BUFFERS, build_buffer, memory_bytes, relabel_probability
 from herlab.config import SCHEMAS
 from herlab.strategy import STRATEGIES
 
@@ -73,7 +73,8 @@ def test_transitions_are_consistent_with_the_stored_episode():
 
 def test_ring_overwrites_the_oldest_episode():
     task = line_task(L)
-    buffer = build_buffer(SCHEMAS["buffer"]["her"](size=3 * L), task, "future", 4, np.random.default_rng(0))
+    buffer = build_buffer(SCHEMAS["buffer"]["her"](size=3 * L, overwrite="oldest"), task, "future", 4,
+                          np.random.default_rng(0))
     assert buffer.n_slots == 3
     for n in range(5):  # episodes 0..4; slots end with 3, 4, 2
         buffer.add_episode(line_episode(L, offset=10.0 * n))
@@ -134,3 +135,27 @@ def test_priority_update_is_a_no_op_for_uniform_and_her():
     buffer.update_priorities(batch, np.ones(16))
     np.testing.assert_array_equal(buffer.observation, state[0])
     assert (buffer.sample(16).weight == 1.0).all()
+
+
+def test_a_full_buffer_overwrites_random_slots_as_baselines_does():
+    """buffer.overwrite=random (the default): once every slot holds an episode, a new one takes a slot drawn
+    uniformly; over many episodes every slot is overwritten, not in order."""
+    task = line_task(L)
+    cfg = SCHEMAS["buffer"]["her"](size=4 * L)
+    assert cfg.overwrite == "random"
+    buffer = build_buffer(cfg, task, "future", 4, np.random.default_rng(0))
+    slots = [buffer.add_episode(line_episode(L, offset=10.0 * n)) for n in range(4 + 40)]
+    assert slots[:4] == [0, 1, 2, 3]  # filled in order first
+    later = slots[4:]
+    assert set(later) == {0, 1, 2, 3} and later != [n % 4 for n in range(4, 44)]
+    assert buffer.n_episodes == 4 and buffer.n_transitions == 4 * L
+
+
+def test_each_emulated_worker_keeps_a_replay_of_its_own_size():
+    """budget.workers=N: N x buffer.size transitions, as N baselines workers with one buffer each; the memory check
+    counts them."""
+    task = line_task(L)
+    cfg = SCHEMAS["buffer"]["her"](size=4 * L)
+    assert build_buffer(cfg, task, "future", 4, np.random.default_rng(0), workers=8).n_slots == 32
+    one, eight = (memory_bytes(cfg, task, "future", workers=n) for n in (1, 8))
+    assert eight == 8 * one

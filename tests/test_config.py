@@ -6,7 +6,9 @@ import pytest
 from hydra.errors import ConfigCompositionException, MissingConfigException
 from omegaconf.errors import ValidationError
 
-from herlab.config import ConfigError, Seeding, run_name
+from omegaconf import OmegaConf
+
+from herlab.config import ConfigError, Seeding, from_saved, run_name
 
 from conftest import GROUPS, REPO, compose_cfg, group_options, run_cli, typed_cfg
 
@@ -21,7 +23,7 @@ def test_every_group_has_options():
     assert group_options("buffer") == ["her", "hgr", "per", "uniform"]
     assert group_options("strategy") == ["episode", "final", "future", "random"]
     assert group_options("noise") == ["gaussian", "none", "ou"]
-    assert group_options("budget") == ["bitflip", "default", "hgr", "paper", "tiny"]
+    assert group_options("budget") == ["bitflip", "default", "her_2017", "hgr", "paper", "tiny"]
     assert len(group_options("env")) == 9
     assert group_options("logger") == ["none", "tensorboard", "wandb"]
     assert group_options("search") == ["ddpg_fetch_push"]
@@ -45,7 +47,7 @@ def test_defaults_are_the_her_paper_setup():
     assert (cfg.noise.name, cfg.noise.sigma, cfg.noise.random_eps) == ("gaussian", 0.2, 0.3)
     paper = typed_cfg(["budget=paper"]).budget
     assert (paper.cycles, paper.episodes_per_cycle, paper.batches_per_cycle, paper.batch_size, paper.eval_episodes) == (
-        50, 2, 40, 256, 10,
+        50, 2, 40, 256, 20,
     )
 
 
@@ -129,6 +131,23 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
         (["env=fetch_push", "env.sparse=false"], "env.sparse=False"),
         (["env=fetch_push_dense", "env.sparse=true"], "env.sparse=True"),
         (["buffer.name=per"], "buffer.name='per'"),
+        # values that a run would accept and then not use (two configs, one run)
+        (["k=0"], "k=0"),
+        (["k=0", "strategy=final"], "k=0"),
+        (["buffer=per", "k=0", "strategy=final"], "strategy='final'"),
+        (["k=100000000000000000000"], "k=100000000000000000000"),
+        (["env.fixed_goal_seed=3"], "env.fixed_goal_seed=3"),
+        (["algo.normalize=false", "algo.norm_clip=3"], "algo.norm_clip=3.0"),
+        (["algo.normalize=false", "algo.norm_eps=0.1"], "algo.norm_eps=0.1"),
+        (["algo.normalize=false", "algo.normalizer_update=episode"], "algo.normalizer_update='episode'"),
+        (["buffer=hgr", "strategy=random", "buffer.alpha_pair=0.3"], "buffer.alpha_pair=0.3"),
+        (["buffer=hgr", "strategy=random", "buffer.beta0_pair=0.7"], "buffer.beta0_pair=0.7"),
+        (["buffer=hgr", "buffer.alpha_pair=0", "buffer.beta0_pair=0.7"], "buffer.beta0_pair=0.7"),
+        (["algo=td3", "algo.target_policy_noise=0", "algo.target_noise_clip=0.1"], "algo.target_noise_clip=0.1"),
+        (["algo.update_order=later"], "algo.update_order='later'"),
+        (["algo.init=zeros"], "algo.init='zeros'"),
+        (["buffer.overwrite=never"], "buffer.overwrite='never'"),
+        (["budget.final_test_episodes=-1"], "budget.final_test_episodes=-1"),
         # sizes that could only end in an out-of-memory error are refused with what they would need
         (["buffer.size=1000000000000000"], "buffer.size=1000000000000000"),
         (["budget.batch_size=1000000000000"], "budget.batch_size=1000000000000"),
@@ -141,6 +160,34 @@ def test_validation_names_key_value_and_allowed(overrides, key_and_value):
     message = str(err.value)
     assert key_and_value in message
     assert "allowed" in message or "use " in message
+
+
+@pytest.mark.parametrize("overrides", [
+    ["env.fixed_goal=true", "env.fixed_goal_seed=3"],
+    ["algo.normalize=false"],
+    ["buffer=hgr", "strategy=random"],
+    ["buffer=hgr", "buffer.alpha_pair=0"],
+    ["algo=td3", "algo.target_policy_noise=0"],
+    ["buffer=per", "k=0"],
+    ["k=1000000"],
+])
+def test_values_that_are_used_are_accepted(overrides):
+    """The other side of each refusal above: the same keys where the run does use them."""
+    typed_cfg(overrides)
+
+
+def test_a_saved_config_without_the_added_keys_reads_as_before_them():
+    """Runs saved before algo.update_order, algo.init, buffer.overwrite and budget.final_test_episodes existed
+    trained critic first, with torch's initialisation, a ring buffer and no final test: from_saved says so."""
+    saved = OmegaConf.to_container(compose_cfg(["budget=paper"]), resolve=True)
+    for group, key in (("algo", "update_order"), ("algo", "init"), ("buffer", "overwrite"),
+                       ("budget", "final_test_episodes")):
+        del saved[group][key]
+    old = from_saved(saved)
+    assert (old.algo.update_order, old.algo.init, old.buffer.overwrite, old.budget.final_test_episodes) == (
+        "critic_first", "torch", "oldest", 0)
+    new = typed_cfg(["budget=paper"])
+    assert (new.algo.update_order, new.algo.init, new.buffer.overwrite) == ("simultaneous", "xavier", "random")
 
 
 def test_run_name_always_carries_the_seed():

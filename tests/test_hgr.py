@@ -253,7 +253,7 @@ def test_other_strategies(strategy):
 # beta0', weight_norm).
 AUTHORS_SETTINGS = {
     "fetch_reach": ((10, 10, 50), (0.6, 0.4, 0.6, 0.4, "batch")),
-    "fetch_push": ((300, 50, 40), (0.8, 0.5, 0.0, 0.5, "global")),
+    "fetch_push": ((300, 50, 40), (0.8, 0.5, 0.0, 0.4, "global")),  # beta0' unused with alpha' = 0: the default
     "fetch_pick_and_place": ((500, 50, 40), (0.6, 0.4, 0.6, 0.4, "batch")),
     "fetch_slide": ((300, 50, 40), (0.6, 0.4, 0.6, 0.4, "global")),
 }

@@ -12,7 +12,9 @@ import time
 
 import pandas as pd
 import pytest
+import numpy as np
 import torch
+import torch as th
 
 from herlab.run_folder import RunFolderMismatch
 from herlab.trainer import CHECKPOINT, NonFiniteLossError, Trainer, restore_checkpoint, train
@@ -146,6 +148,24 @@ def test_each_resume_records_its_threads_and_device(tmp_path):
     assert "continues with torch_threads 1 -> 2" in said and "from epoch 2 on" in said, said[-2000:]
     again = run_cli(args + ["torch_threads=2", "budget.epochs=4"], cwd=tmp_path)
     assert again.returncode == 0 and "continues with" not in again.stdout + again.stderr  # as the last segment
+
+
+def test_run_json_records_the_machine_of_every_segment_and_a_resume_on_another_cpu_says_so(tmp_path):
+    folder = tmp_path / "run"
+    args = ["budget=tiny", f"hydra.run.dir={folder}", "device=cpu", "torch_threads=1"]
+    assert run_cli(args, cwd=tmp_path).returncode == 0
+    info = json.loads((folder / "run.json").read_text())
+    assert info["cpu"] and info["cpu_capability"] == th.backends.cpu.get_cpu_capability()
+    assert info["versions"]["numpy"] == np.__version__ and info["versions"]["mujoco"]
+    assert info["commit"] is None or len(info["commit"].split("+")[0]) == 40
+    info["cpu"] = "Another CPU"  # as if the run had started on another machine
+    (folder / "run.json").write_text(json.dumps(info))
+    extended = run_cli(args + ["budget.epochs=3"], cwd=tmp_path)
+    assert extended.returncode == 0, extended.stderr[-2000:]
+    said = extended.stdout + extended.stderr
+    assert "continues with cpu Another CPU -> " in said and "from epoch 2 on" in said, said[-2000:]
+    (segment,) = json.loads((folder / "run.json").read_text())["resumed"]
+    assert segment["cpu"] != "Another CPU" and segment["cpu_capability"] == info["cpu_capability"]
 
 
 def test_extending_without_a_checkpoint_is_refused(tmp_path):

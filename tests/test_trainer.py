@@ -35,6 +35,15 @@ def test_run_folder_holds_metrics_and_run_json(tmp_path):
     assert all(info["versions"].values())
 
 
+def test_the_final_policy_is_tested_on_final_test_episodes(tmp_path):
+    """budget.final_test_episodes (seed 002's Table 1: 50): the final policy's test, in run.json."""
+    metrics, info = run(tmp_path, "a", ["budget.final_test_episodes=5"])
+    final = info["final_test"]
+    assert final["episodes"] == 5 and final["after_epochs"] == 2
+    assert final["success_rate"] in {n / 5 for n in range(6)}
+    assert "final_test" not in run(tmp_path, "b", [])[1]
+
+
 @pytest.mark.parametrize("overrides", [[], ["algo=td3", "noise=ou", "strategy=random"],
                                        ["algo=dqn", "env=bit_flip", "noise=none", "strategy=episode"]])
 def test_same_config_and_seed_give_identical_metrics(tmp_path, overrides):

@@ -5,4 +5,3 @@
 # on the command line (budget=tiny) skips it, and budget.workers=N beats it.
 defaults:
   - optional her_vs_ddpg/budget@budget: ${budget}_${env}
-  - optional her_vs_ddpg/algo@algo: ${budget}_${env}  # bfloat16 for the 8-worker tasks
