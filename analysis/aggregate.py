@@ -36,7 +36,17 @@ from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 import pandas as pd
 
-from analysis.stats import FLOAT_TOLERANCE, pairwise_wins, probability_of_improvement
+from analysis import figures
+from analysis.stats import (
+    FLOAT_TOLERANCE,
+    METRIC_NAMES,
+    METRICS,
+    final_window_label,
+    finite_scores,
+    pairwise_wins,
+    probability_of_improvement,
+)
+from analysis.tables import curves, final_scores, to_markdown
 
 DEFAULT_REPS = 50_000  # rliable's default number of bootstrap repetitions
 CONFIDENCE = 0.95
@@ -44,8 +54,6 @@ TAUS = np.linspace(0.0, 1.0, 101)  # performance-profile thresholds
 MAX_CURVE_POINTS = 50  # sample-efficiency curve: at most this many evaluation indices, evenly spread, last kept
 _CHUNK_ELEMENTS = 4_000_000  # resampled values held at once (bounds memory; ~32 MB of float64)
 
-METRICS = ("median", "iqm", "mean", "optimality_gap")
-METRIC_NAMES = {"median": "Median", "iqm": "IQM", "mean": "Mean", "optimality_gap": "Optimality gap"}
 
 
 # --- statistics, vectorized over leading axes (one row per bootstrap resample) -----------------------------------
@@ -416,10 +424,6 @@ def write_aggregates(included: pd.DataFrame, out: Path, last: Optional[int], ord
     """The aggregate files of a report, from the completed runs' long table: aggregate_metrics.csv/.md/.png/.pdf,
     performance_profile.png/.pdf, probability_of_improvement_ci.csv/.md and probability_of_improvement.png/.pdf
     (two or more variants), sample_efficiency.png/.pdf. Aggregates are over the envs every variant ran."""
-    from analysis import figures
-    from analysis.stats import final_window_label, finite_scores
-    from analysis.tables import curves, final_scores, to_markdown
-
     result = AggregateFiles()
     scores_by = {key: finite_scores(values) for key, values in final_scores(included, last).items()}
     scores_by = {key: values for key, values in scores_by.items() if len(values)}

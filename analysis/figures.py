@@ -22,7 +22,7 @@ import yaml  # noqa: E402
 from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
 
 from analysis.runs import variant_pairs  # noqa: E402
-from analysis.stats import bootstrap_mean_ci  # noqa: E402
+from analysis.stats import METRICS, bootstrap_mean_ci  # noqa: E402
 
 X_LABELS = {"env_steps": "environment steps (all workers)", "epoch": "epoch"}
 BAND_LABELS = {"iqr": "median, 25–75% band", "ci": "mean, 95% bootstrap CI"}
@@ -440,8 +440,6 @@ def plot_aggregate_metrics(table, out_stem: Path, order: Sequence[str], styles: 
                            labels: Mapping[str, str] = (), subtitle: str = "") -> List[Path]:
     """rliable's interval-estimate plot: for each of median, IQM, mean and optimality gap a panel of one bar (the
     95% CI) and tick (the point estimate) per variant. ``table``: aggregate.interval_estimates' frame."""
-    from analysis.aggregate import METRICS
-
     rows = table.set_index("variant")
     present = [v for v in order if v in rows.index]
     names = display_names(present, labels)

@@ -11,6 +11,10 @@ from typing import Dict, Optional, Sequence, Tuple
 import numpy as np
 from scipy import stats as scipy_stats
 
+# The aggregate metrics of a report (rliable's): their keys and names in tables and figures.
+METRICS = ("median", "iqm", "mean", "optimality_gap")
+METRIC_NAMES = {"median": "Median", "iqm": "IQM", "mean": "Mean", "optimality_gap": "Optimality gap"}
+
 
 def iqm(scores: Sequence[float]) -> float:
     """Interquartile mean: the mean of the middle 50% of the scores (25% trimmed each side, as rliable)."""
@@ -63,8 +67,10 @@ def pairwise_wins(x: Sequence[float], y: Sequence[float]) -> np.ndarray:
 
 def probability_of_improvement(x_per_task: Sequence[Sequence[float]], y_per_task: Sequence[Sequence[float]]) -> float:
     """P(X > Y): for each task, the Mann-Whitney U of X over Y divided by n*m (ties count half, see
-    :func:`pairwise_wins`), averaged over tasks (rliable's definition)."""
-    per_task = [pairwise_wins(x, y).mean() for x, y in zip(x_per_task, y_per_task) if len(x) and len(y)]
+    :func:`pairwise_wins`), averaged over tasks (rliable's definition). NaN scores are left out, never counted as
+    losses; a task left with no score on either side is left out."""
+    pairs = [(finite_scores(x), finite_scores(y)) for x, y in zip(x_per_task, y_per_task)]
+    per_task = [pairwise_wins(x, y).mean() for x, y in pairs if len(x) and len(y)]
     return float(np.mean(per_task)) if per_task else float("nan")
 
 

@@ -42,6 +42,9 @@ from pathlib import Path
 import numpy as np
 import torch as th
 
+from herlab.precision import native_bfloat16
+from herlab.run_folder import cpu_model
+
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
@@ -422,12 +425,13 @@ def whole_runs(epochs: int, cycles: int) -> dict:
         "minimal ddpg+her loop (gymnasium + numpy + PyTorch)": lambda: minimal_ddpg_her(epochs, cycles)[0],
         "herlab td3+her": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["algo=td3"]),
         "sb3 td3+her": lambda: sb3_steps_per_s("td3", epochs, cycles),
-        "herlab ddpg+her, algo.precision=bfloat16": lambda: herlab_steps_per_s(
-            schedule(epochs, cycles) + ["algo.precision=bfloat16"]
-        ),
         "herlab ddpg+per": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["buffer=per"]),
         "herlab ddpg+hgr": lambda: herlab_steps_per_s(schedule(epochs, cycles) + ["buffer=hgr"]),
     }
+    if native_bfloat16():  # elsewhere herlab refuses bfloat16: it runs 12-36x slower than float32
+        runs["herlab ddpg+her, algo.precision=bfloat16"] = lambda: herlab_steps_per_s(
+            schedule(epochs, cycles) + ["algo.precision=bfloat16"]
+        )
     for n_envs in (1, 2, 4):
         runs[f"herlab ddpg+her, n_envs={n_envs} (subprocesses), 4 episodes/cycle"] = (
             lambda n=n_envs: herlab_steps_per_s(
@@ -447,13 +451,14 @@ def worker_runs(cycles: int) -> dict:
     cores = len(os.sched_getaffinity(0))
     base = WORKERS + [f"budget.cycles={cycles}"]
     runs = {}
-    for precision in ("float32", "bfloat16"):
+    precisions = ("float32", "bfloat16") if native_bfloat16() else ("float32",)
+    for precision in precisions:
         for threads in sorted({1, cores}):
             runs[f"{precision}, {threads} thread(s)"] = (
                 lambda p=precision, t=threads: herlab_steps_per_s(base + [f"algo.precision={p}"], threads=t)
             )
-    runs[f"bfloat16, {cores} thread(s), vector_env=async"] = lambda: herlab_steps_per_s(
-        base + ["algo.precision=bfloat16", "vector_env=async"], threads=cores
+    runs[f"{precisions[-1]}, {cores} thread(s), vector_env=async"] = lambda: herlab_steps_per_s(
+        base + [f"algo.precision={precisions[-1]}", "vector_env=async"], threads=cores
     )
     return runs
 
@@ -506,16 +511,17 @@ def worker_table(cycles: int, rounds: int) -> None:
 
 
 def blas_table(cycles: int, rounds: int) -> None:
-    """numpy's OpenBLAS on 1 thread (herlab's setting) against all cores, on the 8-worker bfloat16 run at one torch
-    thread (a campaign lane's run), in interleaved rounds. The difference shows when other work shares the cores:
-    run it beside a campaign, or start the same command twice at once."""
+    """numpy's OpenBLAS on 1 thread (herlab's setting) against all cores, on the 8-worker run at one torch thread (a
+    campaign lane's run; bfloat16 where the CPU has it natively), in interleaved rounds. The difference shows when
+    other work shares the cores: run it beside a campaign, or start the same command twice at once."""
     cores = len(os.sched_getaffinity(0))
-    name = "workers=8: bfloat16, 1 thread(s)"
+    precision = "bfloat16" if native_bfloat16() else "float32"
+    name = f"workers=8: {precision}, 1 thread(s)"
     rows = {"numpy BLAS on 1 thread (herlab)": 1, f"numpy BLAS on {cores} threads (OpenBLAS's default)": cores}
     median = interleaved_medians({row: lambda t=threads: isolated(name, 1, cycles, blas_threads=t)
                                   for row, threads in rows.items()}, rounds)
     base = median[list(rows)[1]]
-    print(f"\n## numpy's BLAS threads, 8 workers on FetchPush, bfloat16, 1 torch thread: 1 epoch x {cycles} cycles, "
+    print(f"\n## numpy's BLAS threads, 8 workers on FetchPush, {precision}, 1 torch thread: 1 epoch x {cycles} cycles, "
           f"median of {rounds} round(s)\n")
     print(f"| run | env steps/s | ratio to {cores} BLAS threads |")
     print("| --- | ---: | ---: |")
@@ -544,6 +550,8 @@ def main() -> None:
     if args.blas:
         return blas_table(worker_cycles, args.rounds or 3)
 
+    print(f"CPU: {cpu_model()}, torch capability {th.backends.cpu.get_cpu_capability()}; bfloat16 rows "
+          + ("included (native bfloat16)" if native_bfloat16() else "left out: no native bfloat16 on this CPU"))
     names = list(whole_runs(epochs, cycles))
     median = interleaved_medians({name: lambda n=name: isolated(n, epochs, cycles) for name in names}, rounds)
 

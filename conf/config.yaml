@@ -26,6 +26,31 @@ progress: true
 objective_epochs: 1  # what a run returns to an optimizing sweeper: mean test success of its last N epochs
 
 hydra:
+  help:
+    app_name: herlab
+    # The user's groups and options only: Hydra's own listing ($APP_CONFIG_GROUPS) would add every option's schema
+    # (ddpg_schema, ...) and the presets' plumbing (preset_task/...). tests/test_config.py keeps this list equal to
+    # conf/ and sweeps/.
+    template: |-
+      herlab: goal-conditioned RL with hindsight experience replay (README.md; every key: conf/README.md).
+
+      == Config groups (group=option) ==
+      algo: ddpg, dqn, td3
+      buffer: her, hgr, per, uniform
+      strategy: episode, final, future, random
+      noise: gaussian, none, ou
+      env: bit_flip, fetch_pick_and_place, fetch_pick_and_place_dense, fetch_push, fetch_push_dense, fetch_reach, fetch_reach_dense, fetch_slide, fetch_slide_dense
+      budget: bitflip, default, her_2017, hgr, paper, tiny
+      logger: none, tensorboard, wandb
+      +search: ddpg_fetch_push
+      +sweep: bitflip, ci_tiny, ci_tiny_uniform, her_vs_ddpg, hgr, k, noise_algo, per_vs_her, shaped, single_goal, strategies
+
+      == Config ==
+      Override anything in the config (foo.bar=value)
+
+      $CONFIG
+
+      Hydra's own options: python -m herlab --hydra-help
   callbacks:
     sweep_summary:
       _target_: herlab.callbacks.SweepSummary

@@ -2,7 +2,7 @@
 
 import os
 
-# Acting multiplies a handful of states by the actor's weights in numpy (herlab.algo.NumpyMLP), and numpy's OpenBLAS
+# Acting multiplies a handful of states by the actor's weights in numpy (herlab.speed.NumpyMLP), and numpy's OpenBLAS
 # splits each such small product over every core. With other work on the cores its threads wait on one another: a
 # 16 x 256 by 256 x 256 product took 166 us that way and 28 us on one thread, two campaign runs on the two cores
 # (`python benchmarks/throughput.py --blas` measures whole runs). The gradient steps run in torch (MKL, OpenMP,

@@ -71,7 +71,7 @@ def main(cfg: DictConfig) -> float:
     except ConfigError as err:
         print(f"herlab: invalid config: {err}", file=sys.stderr)
         raise SystemExit(2) from None
-    from herlab.trainer import train
+    from herlab.trainer import NonFiniteLossError, train
 
     resolve_torch_threads(config)
     from herlab.algo import resolve_device
@@ -86,6 +86,11 @@ def main(cfg: DictConfig) -> float:
             if isinstance(err, RunFolderError):
                 # A fault herlab can explain: its one-line message says what to type; a traceback would bury it.
                 print(f"herlab: {err}", file=sys.stderr)
+                raise SystemExit(1) from None
+            if isinstance(err, NonFiniteLossError):
+                # a failed run, not a bug: run.json holds its traceback, the user needs the one line
+                print(f"herlab: run failed: {type(err).__name__}: {err}; run.json in {run_dir} has the details",
+                      file=sys.stderr)
                 raise SystemExit(1) from None
             raise
         # In a sweep one failed run must not stop the others: it is marked failed in its run.json, and the sweep

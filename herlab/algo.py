@@ -11,6 +11,9 @@ lacks and the HER paper's code does:
 Targets are updated once per cycle by :meth:`GoalAgent.update_targets`, after the cycle's gradient steps, as in
 OpenAI baselines. The learner sees one flat input per transition: ``[norm(obs), norm(goal)]``.
 
+Normalization lives in :mod:`herlab.normalizer`, the precision of the train step in :mod:`herlab.precision`, the
+speed helpers (numpy acting, Adam's step, scalar read-out) in :mod:`herlab.speed`: this module is the learners.
+
 Because the target networks and the normalizer change only between cycles, a buffer whose draws do not depend on
 the updates (uniform, her) has its whole cycle of batches drawn first and their TD targets computed in passes of
 ``TARGET_PASS_ROWS`` rows; prioritized buffers are sampled batch by batch (see :meth:`ReplayTargets.replay_batches`).
@@ -28,73 +31,15 @@ from gymnasium import spaces
 from stable_baselines3 import DDPG, DQN, TD3
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.utils import polyak_update
-from torch.optim.adam import adam
 
-from herlab.replay import Episode, GoalBatch, ReplayBuffer
 from herlab.config import ActorCriticConfig, AlgoConfig, DDPGConfig, DQNConfig, TD3Config, require, require_finite
+from herlab.device import CPU, DEVICES, check_device, resolve_device  # noqa: F401 (part of herlab.algo's API)
 from herlab.env import GoalTask
 from herlab.noise import Exploration
-
-
-CPU = th.device("cpu")
-DEVICES = ("auto", "cpu", "cuda")
-
-
-def resolve_device(name: str) -> th.device:
-    """``auto``: CUDA when torch sees a GPU, else the CPU; ``cpu``; ``cuda`` or ``cuda:N``."""
-    if name == "auto":
-        return th.device("cuda") if th.cuda.is_available() else CPU
-    return th.device(name)
-
-
-def check_device(name: str) -> None:
-    """Refuse a device this machine cannot train on, before any work starts."""
-    require(name in DEVICES or (name.startswith("cuda:") and name[5:].isdigit()), "device", name,
-            "auto, cpu, cuda or cuda:N")
-    if name.startswith("cuda"):
-        require(th.cuda.is_available(), "device", name, "auto or cpu: torch sees no CUDA device on this machine")
-        index = int(name[5:]) if ":" in name else 0
-        require(index < th.cuda.device_count(), "device", name,
-                f"a GPU index below {th.cuda.device_count()}, the GPUs torch sees")
-
-
-class Normalizer:
-    """Running mean/std of a vector, kept as OpenAI baselines' HER normalizer keeps it: sums of x and x^2 and a
-    count that starts at 1 (a pseudo-observation at 0), mean = sum / count, std = sqrt(max(eps^2, sumsq / count -
-    mean^2)); applied as clip((x - mean) / std, -clip, clip). Before any update it divides by eps, as baselines does
-    (SB3's ``RunningMeanStd`` would start at std 1 with a count of 1e-4)."""
-
-    def __init__(self, size: int, eps: float, clip: float, enabled: bool = True) -> None:
-        self.eps, self.clip, self.enabled = eps, clip, enabled
-        self.sum = np.zeros(size)
-        self.sumsq = np.zeros(size)
-        self.count = 1.0
-
-    @property
-    def mean(self) -> np.ndarray:
-        return self.sum / self.count
-
-    @property
-    def std(self) -> np.ndarray:
-        return np.sqrt(np.maximum(self.eps**2, self.sumsq / self.count - self.mean**2))
-
-    def update(self, x: np.ndarray) -> None:
-        if self.enabled:
-            rows = x.reshape(-1, self.sum.shape[0]).astype(np.float64)
-            self.sum += rows.sum(axis=0)
-            self.sumsq += np.square(rows).sum(axis=0)
-            self.count += len(rows)
-
-    def __call__(self, x: np.ndarray) -> np.ndarray:
-        if not self.enabled:
-            return x.astype(np.float32)
-        return np.clip((x - self.mean) / self.std, -self.clip, self.clip).astype(np.float32)
-
-    def state_dict(self) -> dict:
-        return {"sum": self.sum.copy(), "sumsq": self.sumsq.copy(), "count": self.count}
-
-    def load_state_dict(self, state: dict) -> None:
-        self.sum, self.sumsq, self.count = state["sum"].copy(), state["sumsq"].copy(), float(state["count"])
+from herlab.normalizer import NORMALIZER_UPDATES, Normalizer, ObsGoalNormalizer  # noqa: F401
+from herlab.precision import PRECISIONS, check_precision, forward  # noqa: F401
+from herlab.replay import GoalBatch, ReplayBuffer
+from herlab.speed import NumpyMLP, adam_step, mean_of  # noqa: F401
 
 
 # algo.update_order: simultaneous, the actor's and the critic's gradients both from the networks before the step
@@ -112,47 +57,6 @@ def xavier_init(networks: Sequence[th.nn.Module]) -> None:
             if isinstance(layer, th.nn.Linear):
                 th.nn.init.xavier_uniform_(layer.weight)
                 th.nn.init.zeros_(layer.bias)
-
-
-# How the normalizer learns its statistics from a new episode (algo.normalizer_update).
-NORMALIZER_UPDATES = ("relabeled", "episode")
-
-
-class ObsGoalNormalizer:
-    """Clips raw observations and goals, normalizes each with its own statistics, and concatenates them.
-
-    ``normalizer_update=relabeled`` (OpenAI baselines' ``_update_normalizer``): after an episode is stored, as many
-    transitions as it has are drawn from it with the buffer's own relabeling, and the statistics take their states
-    s_t and their goals, so the goal statistics follow k and the strategy the learner will see. ``episode``: the
-    episode's states s_0..s_L, and as goals both its desired goals and its achieved ones.
-    """
-
-    def __init__(self, obs_dim: int, goal_dim: int, cfg: AlgoConfig) -> None:
-        self.clip_obs = cfg.clip_obs
-        self.rule = cfg.normalizer_update
-        self.obs = Normalizer(obs_dim, cfg.norm_eps, cfg.norm_clip, cfg.normalize)
-        self.goal = Normalizer(goal_dim, cfg.norm_eps, cfg.norm_clip, cfg.normalize)
-
-    def update(self, episode: Episode, replay: ReplayBuffer, slot: int) -> None:
-        """Fold in the episode just stored in ``replay``'s ``slot``."""
-        if self.rule == "relabeled":
-            observation, goal = replay.relabeled_sample(slot, episode.length)
-        else:
-            observation = episode.observation
-            goal = np.concatenate([episode.desired_goal, episode.achieved_goal[1:]])
-        self.obs.update(np.clip(observation, -self.clip_obs, self.clip_obs))
-        self.goal.update(np.clip(goal, -self.clip_obs, self.clip_obs))
-
-    def __call__(self, observation: np.ndarray, goal: np.ndarray) -> np.ndarray:
-        c = self.clip_obs
-        return np.concatenate([self.obs(np.clip(observation, -c, c)), self.goal(np.clip(goal, -c, c))], axis=-1)
-
-    def state_dict(self) -> dict:
-        return {"obs": self.obs.state_dict(), "goal": self.goal.state_dict()}
-
-    def load_state_dict(self, state: dict) -> None:
-        self.obs.load_state_dict(state["obs"])
-        self.goal.load_state_dict(state["goal"])
 
 
 @dataclass
@@ -193,141 +97,6 @@ def to_tensors(batches: Sequence[GoalBatch], normalize: ObsGoalNormalizer, devic
         done=column("done"),
         weight=column("weight"),
     )
-
-
-class NumpyMLP:
-    """A torch MLP (``Linear`` layers with ``ReLU``/``Tanh`` between them) evaluated by numpy on the parameters'
-    own memory, for acting.
-
-    Acting runs the policy on one row per env at every env step, where torch's per-op dispatch costs more than the
-    arithmetic: inside a FetchPush run, 0.145 ms per step through SB3's actor against 0.046 ms here. The arrays are
-    views of the parameters, so optimizer steps and in-place loads show through at once; they are rebuilt whenever
-    a parameter or its storage is replaced.
-    """
-
-    ACTIVATIONS = {th.nn.ReLU: lambda h: np.maximum(h, 0.0, out=h), th.nn.Tanh: np.tanh}
-
-    def __init__(self, net: th.nn.Sequential) -> None:
-        for layer in net:
-            if not isinstance(layer, th.nn.Linear) and type(layer) not in self.ACTIVATIONS:
-                raise TypeError(f"NumpyMLP runs Linear, ReLU and Tanh layers, not {type(layer).__name__}")
-        self.net = net
-        self.linears = [layer for layer in net if isinstance(layer, th.nn.Linear)]
-        self._storage: list = []
-        self._layers: list = []
-
-    @staticmethod
-    def _linear(layer: th.nn.Linear) -> Callable[[np.ndarray], np.ndarray]:
-        weight_t, bias = layer.weight.detach().numpy().T, layer.bias.detach().numpy()
-        return lambda h: h @ weight_t + bias  # y = x W^T + b
-
-    def __call__(self, x: np.ndarray) -> np.ndarray:
-        # read through the layers each call, so that a replaced parameter object is noticed as well as new storage
-        storage = [p.data_ptr() for layer in self.linears for p in (layer.weight, layer.bias)]
-        if storage != self._storage:
-            self._storage = storage
-            self._layers = [
-                self._linear(layer) if isinstance(layer, th.nn.Linear) else self.ACTIVATIONS[type(layer)]
-                for layer in self.net
-            ]
-        h = x
-        for layer in self._layers:
-            h = layer(h)
-        return h
-
-
-PRECISIONS = ("float32", "bfloat16")
-
-
-def cpu_flags() -> set:
-    """The CPU's feature flags as Linux lists them (/proc/cpuinfo); empty where that file is not there."""
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("flags"):
-                    return set(line.split(":", 1)[1].split())
-    except OSError:
-        pass
-    return set()
-
-
-def native_bfloat16() -> bool:
-    """Whether this CPU computes bfloat16 matmuls in hardware (AMX or AVX512-BF16). Without them torch emulates
-    bfloat16, measured here (AVX2 only) 12-36x slower than float32."""
-    return bool(cpu_flags() & {"amx_bf16", "avx512_bf16"})
-
-
-def check_precision(precision: str, device: str) -> None:
-    """Refuse a precision this machine would run far slower than float32, before any work starts."""
-    require(precision in PRECISIONS, "algo.precision", precision, f"one of {list(PRECISIONS)}")
-    if precision == "bfloat16" and resolve_device(device).type == "cpu":
-        require(native_bfloat16(), "algo.precision", precision,
-                f"'float32' on this CPU: it has no native bfloat16 (no AMX or AVX512-BF16; torch's CPU capability "
-                f"{th.backends.cpu.get_cpu_capability()}), where bfloat16 matmuls run 12-36x slower than float32")
-
-
-def forward(net: th.nn.Sequential, x: th.Tensor, precision: str) -> th.Tensor:
-    """``net(x)`` in float32, or with ``bfloat16`` its hidden layers' matmuls autocast to bfloat16 and its output
-    layer (the last ``Linear`` and what follows it) in float32: Q values, TD targets and errors, priorities and the
-    actor's output keep float32 resolution (a bfloat16 head would round Q = -20 to steps of 0.125)."""
-    if precision != "bfloat16":
-        return net(x)
-    head = max(i for i, layer in enumerate(net) if isinstance(layer, th.nn.Linear))
-    h = x
-    with th.autocast(x.device.type, dtype=th.bfloat16):
-        for layer in net[:head]:
-            h = layer(h)
-    h = h.float()
-    for layer in net[head:]:
-        h = layer(h)
-    return h
-
-
-def adam_step(optimizer: th.optim.Adam) -> None:
-    """``optimizer.step()``, computed by torch's functional ``adam`` from the optimizer's own groups and state.
-
-    ``Optimizer.step`` spends about 45 us a call on bookkeeping herlab needs none of (hooks, profiler records,
-    re-checking every parameter's state); a gradient step makes two calls. The first step, which creates the
-    state, goes through ``optimizer.step()`` itself.
-    """
-    groups = []
-    for group in optimizer.param_groups:
-        params = [p for p in group["params"] if p.grad is not None]
-        states = [optimizer.state.get(p) for p in params]
-        if not all(states):
-            optimizer.step()
-            return
-        groups.append((group, params, states))
-    for group, params, states in groups:
-        beta1, beta2 = group["betas"]
-        # decoupled_weight_decay is AdamW's switch, a keyword only newer torch versions have
-        decoupled = {"decoupled_weight_decay": True} if group.get("decoupled_weight_decay") else {}
-        with th.set_grad_enabled(group["differentiable"]):  # as step() does: the update is not part of a graph
-            adam(
-                params,
-                [p.grad for p in params],
-                [s["exp_avg"] for s in states],
-                [s["exp_avg_sq"] for s in states],
-                [s["max_exp_avg_sq"] for s in states] if group["amsgrad"] else [],
-                [s["step"] for s in states],
-                foreach=group["foreach"],
-                capturable=group["capturable"],
-                differentiable=group["differentiable"],
-                fused=group["fused"],
-                amsgrad=group["amsgrad"],
-                beta1=beta1,
-                beta2=beta2,
-                lr=group["lr"],
-                weight_decay=group["weight_decay"],
-                eps=group["eps"],
-                maximize=group["maximize"],
-                **decoupled,
-            )
-
-
-def mean_of(values: Sequence[th.Tensor]) -> float:
-    """The mean of a train() call's per-step scalars, read out once instead of one ``.item()`` per step."""
-    return float(th.stack(values).double().mean()) if values else float("nan")
 
 
 # Rows per target pass. Measured on one thread (3x256 nets, per 256 rows): 2.0 ms in passes of 256 rows, 1.6 ms in

@@ -26,6 +26,10 @@ from herlab.hgr import HGR_ORIGINAL_GOAL, HGR_WEIGHT_NORMS, HindsightGoalRanking
 from herlab.per import PrioritizedReplayBuffer
 from herlab.replay import OVERWRITES, ReplayBuffer
 
+# The largest priority exponent: p^alpha of TD errors up to ~50 stays finite in float64 far beyond it, and past it
+# sampling is all but greedy already (seed 001 and 002 use 0.6-0.8).
+MAX_ALPHA = 10.0
+ALPHA_RANGE = f"a number in [0, {MAX_ALPHA:g}] (0: uniform; PER and HGR use 0.6-0.8)"
 # The largest k: 1 - 1/(1+k) is already 1 - 1e-6, and larger k only round the relabel probability towards 1.
 MAX_K = 1_000_000
 
@@ -90,11 +94,11 @@ def check_buffer_config(cfg: BufferConfig, k: int, strategy: str) -> None:
         require(k == DEFAULT_K, "k", k, f"{DEFAULT_K} ({why}; use buffer=her to relabel)")
         require(strategy == DEFAULT_STRATEGY, "strategy", strategy, f"{DEFAULT_STRATEGY!r} ({why})")
     if isinstance(cfg, PrioritizedConfig):
-        require_finite(cfg.alpha, "buffer.alpha", 0.0)
+        require(0.0 <= cfg.alpha <= MAX_ALPHA, "buffer.alpha", cfg.alpha, ALPHA_RANGE)
         require(0.0 <= cfg.beta0 <= 1.0, "buffer.beta0", cfg.beta0, "a number in [0, 1]")
         require_finite(cfg.eps, "buffer.eps", 0.0, inclusive=False)
     if isinstance(cfg, HGRConfig):
-        require_finite(cfg.alpha_pair, "buffer.alpha_pair", 0.0)
+        require(0.0 <= cfg.alpha_pair <= MAX_ALPHA, "buffer.alpha_pair", cfg.alpha_pair, ALPHA_RANGE)
         require(0.0 <= cfg.beta0_pair <= 1.0, "buffer.beta0_pair", cfg.beta0_pair, "a number in [0, 1]")
         default = HGRConfig()
         require(strategy != "random" or cfg.alpha_pair == default.alpha_pair, "buffer.alpha_pair", cfg.alpha_pair,

@@ -24,8 +24,8 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf, open_dict, read_write
 from omegaconf.errors import OmegaConfBaseException
 
-from herlab.config import ConfigError, to_config
-from herlab.run_folder import lock_holder
+from herlab.config import Config, ConfigError, to_config
+from herlab.run_folder import config_hash, lock_holder
 from herlab.search import is_search, prepare_storage, search_bound_jobs
 from herlab.validation import validate
 
@@ -57,20 +57,43 @@ def sweeper_overrides(config: DictConfig) -> List[Override]:
     return parser.parse_overrides(arguments)
 
 
+def job_config(config: DictConfig, overrides: List[str]) -> Config:
+    """The validated config of the job of ``overrides``, composed the way the sweeper composes it
+    (``load_sweep_config``); raises what composition, the schema or :func:`herlab.validation.validate` raise."""
+    job_cfg = GlobalHydra.instance().config_loader().load_sweep_config(config, list(overrides))
+    # what the job function receives: its config without Hydra's node
+    task_cfg = copy.deepcopy(job_cfg)
+    with read_write(task_cfg), open_dict(task_cfg):
+        del task_cfg["hydra"]
+    typed = to_config(task_cfg)
+    validate(typed)
+    return typed
+
+
 def check_job(config: DictConfig, overrides: List[str]) -> Optional[str]:
-    """Why the job of ``overrides`` would be refused (composition, schema or :func:`herlab.validation.validate`),
-    or None when it is valid. Composed the way the sweeper composes it (``load_sweep_config``)."""
+    """Why the job of ``overrides`` would be refused, or None when it is valid (:func:`job_config`)."""
     try:
-        job_cfg = GlobalHydra.instance().config_loader().load_sweep_config(config, list(overrides))
-        # what the job function receives: its config without Hydra's node
-        task_cfg = copy.deepcopy(job_cfg)
-        with read_write(task_cfg), open_dict(task_cfg):
-            del task_cfg["hydra"]
-        validate(to_config(task_cfg))
-    except (ConfigError, HydraException, OmegaConfBaseException) as err:
-        lines = str(err).strip().splitlines()
-        return lines[0] if lines else type(err).__name__
+        job_config(config, overrides)
+    except JOB_ERRORS as err:
+        return first_line(err)
     return None
+
+
+JOB_ERRORS = (ConfigError, HydraException, OmegaConfBaseException)
+
+
+def first_line(err: BaseException) -> str:
+    lines = str(err).strip().splitlines()
+    return lines[0] if lines else type(err).__name__
+
+
+def repeated_jobs(configs: Dict[int, Config]) -> List[List[int]]:
+    """Groups of two or more jobs (by index) with the same config hash: the same run, which would train in one
+    folder (the keys that do not change results, such as ``torch_threads``, are not in folder names either)."""
+    by_hash: Dict[str, List[int]] = {}
+    for index, typed in configs.items():
+        by_hash.setdefault(config_hash(typed), []).append(index)
+    return [group for group in by_hash.values() if len(group) > 1]
 
 
 def record_refusal(sweep_dir: Path, run_dir: Path, err: BaseException) -> None:
@@ -102,19 +125,32 @@ class SweepSummary(Callback):
                 return  # another sweeper: each job is validated as it starts
             jobs = search_bound_jobs(sweeper_overrides(config))
         bad: Dict[int, str] = {}
+        configs: Dict[int, Config] = {}
         for index, overrides in enumerate(jobs):
-            why = check_job(config, overrides)
-            if why is not None:
-                bad[index] = why
+            try:
+                configs[index] = job_config(config, overrides)
+            except JOB_ERRORS as err:
+                bad[index] = first_line(err)
+        swept = [i for i in range(len(jobs[0])) if len({job[i] for job in jobs}) > 1] if jobs else []
+
+        def label(index: int) -> str:  # a job named by the values it sweeps (all its overrides in a sweep of one)
+            return " ".join(jobs[index][i] for i in swept) if swept else " ".join(jobs[index])
+
         if bad:
             what = "bound values of the search space give" if search else "jobs have"
             print(f"herlab: sweep refused, no run started: {len(bad)} of {len(jobs)} {what} an invalid config; "
                   "fix or remove these values and rerun:", file=sys.stderr)
-            swept = [i for i in range(len(jobs[0])) if len({job[i] for job in jobs}) > 1]
             for index, why in bad.items():
-                # named by the values it sweeps (all its overrides in a sweep of one job): the rest is common
-                label = " ".join(jobs[index][i] for i in swept) if swept else " ".join(jobs[index])
-                print(f"herlab:   job {index} ({label}): {why}", file=sys.stderr)
+                print(f"herlab:   job {index} ({label(index)}): {why}", file=sys.stderr)
+            sys.exit(2)
+        repeated = [] if search else repeated_jobs(configs)
+        if repeated:
+            print(f"herlab: sweep refused, no run started: {sum(len(g) for g in repeated)} of {len(jobs)} jobs "
+                  "repeat another job's run (the same config: one folder, one result); remove the repeated "
+                  "values and rerun:", file=sys.stderr)
+            for group in repeated:
+                names = ", ".join(f"job {i} ({label(i)})" for i in group)
+                print(f"herlab:   {names}: config hash {config_hash(configs[group[0]])}", file=sys.stderr)
             sys.exit(2)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
@@ -142,8 +178,18 @@ class SweepSummary(Callback):
         refused = []
         if (sweep_dir / REFUSED).exists():
             refused = [json.loads(line) for line in (sweep_dir / REFUSED).read_text().splitlines() if line.strip()]
+        # A run refused because another process was training it (two sweeps of one grid on one folder) is that
+        # process's: listed, not this sweep's fault, once that process completed it or still trains it.
+        elsewhere_done = [note for note in refused if note["type"] == "RunFolderBusy"
+                          and statuses.get(Path(note["folder"]), {}).get("status") in ("completed", "running")]
+        for note in elsewhere_done:
+            print(f"  trained by another process: {note['folder']}")
+        refused = [note for note in refused if note not in elsewhere_done]
         for note in refused:
             if Path(note["folder"]) not in bad:  # a run marked failed is listed above already
                 print(f"  refused: {note['folder']}: {note['type']}: {note['message']}", file=sys.stderr)
         if bad or refused:
+            if any(info.get("status") == "failed" for info in bad.values()):
+                print("  the same command with restart=failed trains the failed runs again from scratch, and only "
+                      "them", file=sys.stderr)
             sys.exit(1)

@@ -341,7 +341,9 @@ class Config:
     device: str = "auto"  # where networks, optimizers and batches live: auto (CUDA when torch sees one), cpu, cuda
     progress: bool = True  # tqdm progress bar
     checkpoint: bool = True  # write checkpoint.pt after every epoch, so a rerun continues an interrupted run
-    restart: bool = False  # discard what the run folder holds (metrics, checkpoint) and train from scratch
+    # true: discard what the run folder holds (metrics, checkpoint) and train from scratch; failed: only if its run
+    # failed (a sweep's completed runs are skipped, its interrupted ones continue); false: neither
+    restart: str = "false"
     # envs stepped together to collect a cycle's episodes (one batched policy forward per step); None: one per
     # episode of a cycle (budget.workers x episodes_per_cycle), as each baselines worker steps its rollouts together
     n_envs: Optional[int] = None
@@ -356,6 +358,8 @@ class Config:
         """The number of envs a run steps together: ``n_envs``, or all of a cycle's episodes when it is None."""
         return self.n_envs if self.n_envs is not None else self.budget.cycle_episodes
 
+
+RESTARTS = ("false", "true", "failed")  # restart (Hydra's true/false arrive as the strings "True"/"False")
 
 # Top-level keys that change how a run is shown, scheduled or stored, not what it is: left out of the run's config
 # hash (herlab.run_folder) and never a variant or a column in analysis (analysis.runs). Two of them, torch_threads
@@ -420,8 +424,19 @@ def to_config(cfg) -> Config:
     see :func:`herlab.validation.validate`)."""
     if isinstance(cfg, Config):
         return cfg
-    _check_known_keys(cfg, Config, "")
-    return OmegaConf.to_object(cfg)
+    try:
+        _check_known_keys(cfg, Config, "")
+        return OmegaConf.to_object(cfg)
+    except omegaconf_errors.MissingMandatoryValue as err:
+        # e.g. env=bit_flip_schema: a schema chosen as if it were an option leaves its keys without values
+        key = err.full_key or "a key"
+        group = key.split(".")[0]
+        raise ConfigError(f"{key} has no value: {group}=... must name an option of conf/{group}, not its schema "
+                          "(python -m herlab --help lists the options)") from None
+    except omegaconf_errors.OmegaConfBaseException as err:  # an interpolation that fails or gives the wrong type
+        lines = str(err).strip().splitlines()
+        key = getattr(err, "full_key", None) or "a value"
+        raise ConfigError(f"{key} is not allowed: {lines[0] if lines else type(err).__name__}") from None
 
 
 def from_saved(saved: dict) -> Config:

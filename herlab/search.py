@@ -12,6 +12,7 @@ invalid value (``budget.batch_size=0``, a polyak above 1) is refused before any 
 from __future__ import annotations
 
 import csv
+import logging
 from pathlib import Path
 from typing import List
 
@@ -22,12 +23,20 @@ OPTUNA_SWEEPER = "hydra_plugins.hydra_optuna_sweeper.optuna_sweeper.OptunaSweepe
 SQLITE = "sqlite:///"
 
 
+log = logging.getLogger("herlab")
+
+
 def objective(run_dir: Path, last_epochs: int) -> float:
-    """The mean test success rate of the run's last ``last_epochs`` epochs, read from its metrics.csv."""
-    with open(Path(run_dir) / "metrics.csv", newline="") as f:
+    """The mean test success rate of the run's last ``last_epochs`` epochs, read from its metrics.csv; NaN, with a
+    warning, when the folder has no metrics (a completed run whose metrics.csv was removed) or no rows."""
+    metrics = Path(run_dir) / "metrics.csv"
+    if not metrics.exists():
+        log.warning("%s is missing: the run's objective is NaN (restart=true trains the run again)", metrics)
+        return float("nan")
+    with open(metrics, newline="") as f:
         success = [float(row["success_rate"]) for row in csv.DictReader(f)]
     last = success[-last_epochs:]
-    return sum(last) / len(last)
+    return sum(last) / len(last) if last else float("nan")
 
 
 def is_search(config: DictConfig) -> bool:

@@ -19,7 +19,7 @@ a second process on it is refused at once):
   is refused with a one-line message, and an unfinished run is marked failed with it.
 
 ``restart=true`` discards what the folder holds (metrics.csv, checkpoint.pt, run.json, herlab's config.yaml) and
-trains the run from scratch: what each of those messages tells the user to type.
+trains the run from scratch (``restart=failed``: only when its run failed, so a sweep retrains just its failed runs): what each of those messages tells the user to type.
 """
 
 from __future__ import annotations
@@ -385,7 +385,8 @@ def train(cfg: Config, run_dir: Path, dict_config=None) -> RunResult:
 def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
     digest, identity = config_hash(cfg), identity_hash(cfg)
     checkpoint_path = folder.path / CHECKPOINT
-    if cfg.restart:
+    restart = cfg.restart.lower()
+    if restart == "true" or (restart == "failed" and (folder.read_info() or {}).get("status") == "failed"):
         folder.discard()
     info = folder.read_info()
     if info is not None:

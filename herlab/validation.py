@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 
 from herlab import algo, buffer, env, logger, noise, strategy
-from herlab.config import Config, ConfigError, require
+from herlab.config import RESTARTS, Config, ConfigError, require
 
 SEED_LIMIT = 2**32  # numpy's and gymnasium's seeds are 32-bit
 
@@ -31,17 +31,20 @@ def validate(cfg: Config) -> None:
     require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
     require(cfg.budget.final_test_episodes >= 0, "budget.final_test_episodes", cfg.budget.final_test_episodes,
             "an integer >= 0 (test episodes of the final policy; 0: none)")
-    require(cfg.torch_threads is None or cfg.torch_threads >= 1, "torch_threads", cfg.torch_threads,
-            "an integer >= 1 or null")
+    cores = os.cpu_count() or 1
+    require(cfg.torch_threads is None or 1 <= cfg.torch_threads <= cores, "torch_threads", cfg.torch_threads,
+            f"an integer in [1, {cores}] (the cores of this machine), or null")
     require(cfg.n_envs is None or cfg.n_envs >= 1, "n_envs", cfg.n_envs,
             "an integer >= 1, or null for one env per episode of a cycle")
     require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")
+    require(cfg.restart.lower() in RESTARTS, "restart", cfg.restart,
+            "true (train from scratch), failed (from scratch only if the run failed) or false")
     budget = cfg.budget
+    for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes", "workers"):
+        require(getattr(budget, key) >= 1, f"budget.{key}", getattr(budget, key), "an integer >= 1")
     require(1 <= cfg.objective_epochs <= budget.epochs, "objective_epochs", cfg.objective_epochs,
             f"an integer in [1, budget.epochs={budget.epochs}] (the last epochs whose test success a sweeper "
             "maximizes)")
-    for key in ("epochs", "cycles", "episodes_per_cycle", "batch_size", "eval_episodes", "workers"):
-        require(getattr(budget, key) >= 1, f"budget.{key}", getattr(budget, key), "an integer >= 1")
     require(budget.batches_per_cycle >= 0, "budget.batches_per_cycle", budget.batches_per_cycle, "an integer >= 0")
     require(
         cfg.n_envs is None or budget.cycle_episodes % cfg.n_envs == 0,

@@ -9,6 +9,7 @@ from stable_baselines3 import DDPG, DQN, TD3
 
 import herlab.algo
 import herlab.config
+import herlab.precision
 from herlab.algo import ALGOS, HerlabDDPG, HerlabDQN, HerlabTD3, Normalizer, build_agent
 from herlab.replay import ReplayBuffer
 from herlab.config import AlgoConfig, NoNoiseConfig
@@ -493,14 +494,14 @@ def test_float32_forward_is_the_network_itself():
 
 def test_bfloat16_is_refused_on_a_cpu_without_native_bfloat16(monkeypatch):
     """The capability is faked, so the test runs alike on every machine."""
-    monkeypatch.setattr(herlab.algo, "cpu_flags", lambda: {"avx2", "fma"})
+    monkeypatch.setattr(herlab.precision, "cpu_flags", lambda: {"avx2", "fma"})
     with pytest.raises(herlab.config.ConfigError) as err:
         typed_cfg(["algo.precision=bfloat16", "device=cpu"])
     message = str(err.value)
     assert "algo.precision='bfloat16'" in message and "'float32'" in message
     assert th.backends.cpu.get_cpu_capability() in message  # what this CPU has
     for native in ("amx_bf16", "avx512_bf16"):
-        monkeypatch.setattr(herlab.algo, "cpu_flags", lambda native=native: {"avx2", native})
+        monkeypatch.setattr(herlab.precision, "cpu_flags", lambda native=native: {"avx2", native})
         assert typed_cfg(["algo.precision=bfloat16", "device=cpu"]).algo.precision == "bfloat16"
 
 

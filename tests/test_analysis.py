@@ -189,3 +189,10 @@ def test_many_variants_get_a_taller_legend_row_not_an_overlap(tmp_path):
     assert imread(many).shape[0] > imread(few).shape[0] + 200  # the legend's row grows with the variants
     styles = variant_styles([f"k={i}" for i in range(30)])
     assert len({(s["color"], s["linestyle"]) for s in styles.values()}) == 30  # all told apart
+
+
+def test_probability_of_improvement_leaves_nan_scores_out():
+    """A NaN score is no result: P(X > Y) is computed from the numbers alone, as if the NaN run were not there."""
+    assert probability_of_improvement([[0.5, float("nan")]], [[0.4]]) == 1.0
+    assert probability_of_improvement([[0.5]], [[0.4, float("nan")]]) == 1.0
+    assert np.isnan(probability_of_improvement([[float("nan")]], [[0.4]]))

@@ -101,7 +101,10 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
         (["env.id=FetchNowhere-v9"], "env.id='FetchNowhere-v9'"),
         (["algo=dqn", "env=bit_flip", "noise=gaussian"], "noise='gaussian'"),
         (["algo=td3", "algo.policy_delay=0"], "algo.policy_delay=0"),
-        (["budget.epochs=0"], "budget.epochs=0"),
+        (["budget.epochs=0"], "budget.epochs=0 is not allowed"),  # not objective_epochs, which follows from it
+        (["torch_threads=1000000"], "torch_threads=1000000"),  # torch segfaulted
+        (["buffer=per", "buffer.alpha=1e6"], "buffer.alpha=1000000.0"),
+        (["buffer=hgr", "buffer.alpha_pair=nan"], "buffer.alpha_pair=nan"),
         (["noise.random_eps=1.5"], "noise.random_eps=1.5"),
         (["algo.gamma=1.0"], "algo.gamma=1.0"),
         (["buffer.size=10"], "buffer.size=10"),
@@ -148,6 +151,7 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
         (["algo.init=zeros"], "algo.init='zeros'"),
         (["buffer.overwrite=never"], "buffer.overwrite='never'"),
         (["budget.final_test_episodes=-1"], "budget.final_test_episodes=-1"),
+        (["restart=sometimes"], "restart='sometimes'"),
         # sizes that could only end in an out-of-memory error are refused with what they would need
         (["buffer.size=1000000000000000"], "buffer.size=1000000000000000"),
         (["budget.batch_size=1000000000000"], "budget.batch_size=1000000000000"),
@@ -188,6 +192,27 @@ def test_a_saved_config_without_the_added_keys_reads_as_before_them():
         "critic_first", "torch", "oldest", 0)
     new = typed_cfg(["budget=paper"])
     assert (new.algo.update_order, new.algo.init, new.buffer.overwrite) == ("simultaneous", "xavier", "random")
+
+
+def test_help_lists_every_option_and_no_schema_or_preset_plumbing():
+    help_text = run_cli(["--help"], cwd=REPO).stdout
+    listed = dict(line.split(": ", 1) for line in help_text.split("== Config groups (group=option) ==")[1]
+                  .split("== Config ==")[0].strip().splitlines())
+    expected = {group: ", ".join(group_options(group)) for group in GROUPS}
+    expected["+search"] = ", ".join(group_options("search"))
+    expected["+sweep"] = ", ".join(sorted(p.stem for p in (REPO / "sweeps").glob("*.yaml")))
+    assert listed == expected
+    assert "_schema" not in help_text and "preset_task" not in help_text
+
+
+@pytest.mark.parametrize("overrides,needle", [
+    (["env=bit_flip_schema"], "env.name has no value: env=... must name an option of conf/env"),
+    (["k=${oc.env:HOME}"], "k is not allowed: While dereferencing interpolation"),
+])
+def test_schemas_and_bad_interpolations_are_refused_in_one_line(overrides, needle):
+    with pytest.raises(ConfigError, match=None) as err:
+        typed_cfg(overrides)
+    assert needle in str(err.value)
 
 
 def test_run_name_always_carries_the_seed():
@@ -243,7 +268,7 @@ def test_each_option_is_its_own_schema():
     assert type(typed_cfg(["env=fetch_slide"]).env) is config.FetchConfig
 
 
-def _imports(module_path):
+def _imports(module_path, package="herlab"):
     import ast
 
     tree = ast.parse(module_path.read_text())
@@ -254,14 +279,16 @@ def _imports(module_path):
             names.update(f"{node.module}.{a.name}" for a in node.names)
         elif isinstance(node, ast.Import):
             names.update(a.name for a in node.names)
-    return {n for n in names if n.startswith("herlab.") and (REPO / (n.replace(".", "/") + ".py")).exists()}
+    return {n for n in names if n.startswith(f"{package}.") and (REPO / (n.replace(".", "/") + ".py")).exists()}
 
 
-def test_schema_module_imports_no_implementation_and_herlab_has_no_import_circle():
-    modules = {p.stem: p for p in (REPO / "herlab").glob("*.py") if p.stem not in ("__init__",)}
-    graph = {name: {i.split(".")[1] for i in _imports(path)} - {name} for name, path in modules.items()}
-    assert graph["config"] == set(), graph["config"]
+def _import_graph(package: str) -> dict:
+    """Each module of ``package`` -> the modules of the same package it imports (at the top or inside functions)."""
+    modules = {p.stem: p for p in (REPO / package).glob("*.py") if p.stem not in ("__init__", "__main__")}
+    return {name: {i.split(".")[1] for i in _imports(path, package)} - {name} for name, path in modules.items()}
 
+
+def _assert_no_circle(graph: dict) -> None:
     def visit(node, stack):
         assert node not in stack, f"import circle: {' -> '.join(stack + [node])}"
         for child in graph.get(node, ()):
@@ -269,3 +296,16 @@ def test_schema_module_imports_no_implementation_and_herlab_has_no_import_circle
 
     for name in graph:
         visit(name, [])
+
+
+def test_schema_module_imports_no_implementation_and_herlab_has_no_import_circle():
+    graph = _import_graph("herlab")
+    assert graph["config"] == set(), graph["config"]
+    _assert_no_circle(graph)
+
+
+def test_analysis_has_no_import_circle():
+    """aggregate.py and figures.py once imported each other (inside functions, to get past the circle)."""
+    graph = _import_graph("analysis")
+    assert "aggregate" in graph["readme"] and "figures" in graph["aggregate"]
+    _assert_no_circle(graph)

@@ -93,6 +93,13 @@ def test_a_nan_loss_fails_the_run(tmp_path):
     assert info["status"] == "failed" and info["error"]["type"] == "NonFiniteLossError"
 
 
+def test_a_single_run_whose_loss_is_nan_fails_in_one_line(tmp_path):
+    result = run_cli(["budget=tiny", "algo.learning_rate=1e30", f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path)
+    assert result.returncode == 1
+    assert "herlab: run failed: NonFiniteLossError" in result.stderr and "Traceback" not in result.stderr
+    assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "failed"
+
+
 def test_a_failed_run_does_not_stop_the_sweep(tmp_path):
     sweep = tmp_path / "sweep"
     result = run_cli(["-m", "budget=tiny", "algo.learning_rate=1e30,0.001", f"hydra.sweep.dir={sweep}"], cwd=tmp_path)
@@ -104,6 +111,17 @@ def test_a_failed_run_does_not_stop_the_sweep(tmp_path):
     assert statuses["algo.learning_rate=0.001"] == "completed"
     assert "1 completed, 1 failed" in result.stdout
     assert "NonFiniteLossError" in result.stderr
+    assert "restart=failed" in result.stderr
+    # restart=failed trains the failed run again from scratch (it fails again, at that learning rate) and skips
+    # the completed one
+    started = {name: info["started"] for name, info in infos.items()}
+    again = run_cli(["-m", "budget=tiny", "algo.learning_rate=1e30,0.001", f"hydra.sweep.dir={sweep}",
+                     "restart=failed"], cwd=tmp_path)
+    assert again.returncode == 1
+    after = {p.parent.name: json.loads(p.read_text()) for p in sweep.rglob("run.json")}
+    for name, info in after.items():
+        retrained = info["started"] != started[name]
+        assert retrained == (infos[name]["status"] == "failed"), name
 
 
 def test_a_finished_run_is_extended_to_more_epochs(tmp_path):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import optuna
 import pandas as pd
 import pytest
@@ -112,3 +113,8 @@ def test_long_run_names_are_cut_to_a_file_name_and_stay_distinct():
     assert all(len(name.encode()) <= MAX_RUN_NAME and name.endswith((",seed=0", ",seed=1")) for name in names)
     assert run_name("buffer=her", 3) == "buffer=her,seed=3"  # short names are as before
     assert run_name("", 0) == "seed=0"
+
+
+def test_the_objective_of_a_run_without_metrics_is_nan_not_a_traceback(tmp_path, caplog):
+    assert np.isnan(objective(tmp_path, 1))
+    assert "metrics.csv is missing" in caplog.text

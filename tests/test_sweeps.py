@@ -105,6 +105,24 @@ def test_a_sweep_with_an_invalid_job_is_refused_before_any_run(tmp_path, sweep, 
     assert not (tmp_path / "sweep").exists()
 
 
+@pytest.mark.parametrize("sweep, groups", [
+    # jobs alike in every value are named by all of them
+    (["seed=0,0"], ["job 0 (budget=tiny seed=0 progress=False), job 1 (budget=tiny seed=0 progress=False)"]),
+    (["seed=0,1", "torch_threads=1,2"], ["job 0 (seed=0 torch_threads=1), job 1 (seed=0 torch_threads=2)",
+                                         "job 2 (seed=1 torch_threads=1), job 3 (seed=1 torch_threads=2)"]),
+    (["k=4,2,4"], ["job 0 (k=4), job 2 (k=4)"]),
+])
+def test_a_sweep_that_repeats_a_run_is_refused_before_any_run(tmp_path, sweep, groups):
+    """Two jobs of one config are one run in one folder: the sweep is refused, naming them."""
+    result = run_cli(["-m", "budget=tiny", *sweep, f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=tmp_path)
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert "sweep refused, no run started" in result.stderr and "repeat another job's run" in result.stderr
+    named = [line.split(": config hash")[0].removeprefix("herlab:   ") for line in result.stderr.splitlines()
+             if line.startswith("herlab:   job ")]
+    assert named == groups
+    assert not (tmp_path / "sweep").exists()
+
+
 def test_a_presets_jobs_are_checked_with_the_command_lines(tmp_path):
     # the k preset sweeps k over 5 values; seed=0,-1 on the command line replaces its seeds
     result = run_cli(["+sweep=k", "budget=tiny", "seed=0,-1", f"hydra.sweep.dir={tmp_path / 'sweep'}"], cwd=tmp_path)
@@ -157,6 +175,21 @@ def test_a_run_another_process_trains_is_listed_and_one_cut_short_fails_the_swee
     assert cut_short.returncode == 1
     assert f"running: {other.path}: running" in cut_short.stderr
     assert "another process" not in cut_short.stdout
+
+
+def test_a_run_another_sweep_trained_meanwhile_is_not_this_sweeps_fault(tmp_path):
+    """Two sweeps of one grid on one folder: each job the other is training is refused as busy. When that run ends
+    completed (or still trains there), the refusal is listed, not counted: the sweep exits 0."""
+    sweep = tmp_path / "sweep"
+    common = ["-m", "budget=tiny", "seed=0", f"hydra.sweep.dir={sweep}", "hydra.sweep.subdir=seed${seed}"]
+    other = RunFolder(sweep / "seed0")
+    other.path.mkdir(parents=True)
+    with other.locked():  # the other sweep trains seed 0 ...
+        (other.path / "run.json").write_text(json.dumps({"status": "completed"}))  # ... and has finished it
+        beside = run_cli(common, cwd=tmp_path)
+    assert beside.returncode == 0, beside.stderr[-2000:]
+    assert f"trained by another process: {other.path}" in beside.stdout
+    assert "refused:" not in beside.stderr
 
 
 def test_a_sweep_rerun_with_another_config_is_refused_and_the_sweep_fails(tmp_path):
