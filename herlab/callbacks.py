@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 import sys
 from collections import Counter
 from pathlib import Path
@@ -104,6 +105,28 @@ def record_refusal(sweep_dir: Path, run_dir: Path, err: BaseException) -> None:
         f.write(line + "\n")
 
 
+def unwritable(folder: Path) -> Optional[str]:
+    """Why ``folder`` cannot be created and written (a read-only file system, a file where a folder must go, no
+    permission), or None when it can. Creates nothing: it asks of the nearest part of the path that exists."""
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"{existing} is not a folder"
+    if not os.access(existing, os.W_OK | os.X_OK):
+        return f"{existing} is not writable"
+    return None
+
+
+def require_writable(folder: Path, key: str) -> None:
+    """Stop before Hydra writes anything (its job log would fail with a traceback) when the run or sweep folder
+    cannot be written: one line, exit 1, nothing created."""
+    why = unwritable(folder)
+    if why is not None:
+        print(f"herlab: cannot write {folder}: {why}; give the run another folder ({key}=PATH)", file=sys.stderr)
+        sys.exit(1)
+
+
 class SweepSummary(Callback):
     """Check every job of a multirun before any starts; after it, count the runs of the sweep folder by status and
     print each one that did not complete.
@@ -113,7 +136,11 @@ class SweepSummary(Callback):
     training now (another lane's, whose ``run.lock`` is held) is listed but not counted against the sweep.
     """
 
+    def on_run_start(self, config: DictConfig, **kwargs: Any) -> None:
+        require_writable(Path(config.hydra.run.dir), "hydra.run.dir")
+
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
+        require_writable(Path(config.hydra.sweep.dir), "hydra.sweep.dir")
         # A refusal note left by an earlier sweep in this folder is not this sweep's.
         (Path(config.hydra.sweep.dir) / REFUSED).unlink(missing_ok=True)
         prepare_storage(config)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pandas as pd
+import pytest
 
 from conftest import run_cli
 
@@ -42,3 +43,14 @@ def test_prioritized_sweep_from_the_design_card(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     infos = [json.loads(p.read_text()) for p in sweep.rglob("run.json")]
     assert len(infos) == 4 and all(info["status"] == "completed" for info in infos)
+
+
+@pytest.mark.parametrize("mode,key", [([], "hydra.run.dir"), (["-m", "seed=0,1"], "hydra.sweep.dir")])
+def test_a_folder_that_cannot_be_written_is_one_line_before_anything_starts(tmp_path, mode, key):
+    """A read-only file system, or here a file where the run's folder must go: one line, exit 1, no traceback."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    result = run_cli([*mode, "budget=tiny", f"{key}={blocker / 'run'}"], cwd=tmp_path)
+    assert result.returncode == 1
+    assert f"herlab: cannot write {blocker / 'run'}: {blocker} is not a folder" in result.stderr
+    assert "Traceback" not in result.stderr and blocker.read_text() == "not a folder"

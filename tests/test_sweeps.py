@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import socket
+import sys
 from pathlib import Path
 
 import pytest
@@ -340,3 +341,26 @@ def test_collect_copies_run_folders_without_checkpoints_and_prints_each_status(t
     # a folder that is not a run is refused
     bad = subprocess.run([*collect, "--", f"{tmp_path / 'sweep'}::x"], capture_output=True, text=True, timeout=60)
     assert bad.returncode == 1 and "not a run folder" in bad.stderr
+
+
+def test_campaign_status_tabulates_epochs_cpus_speed_and_what_is_left(tmp_path):
+    import subprocess
+
+    run = tmp_path / "per_vs_her_200" / "seed=0"
+    run.mkdir(parents=True)
+    info = {"status": "running", "epochs": 200, "epochs_completed": 21, "cpu": "AMD EPYC (family 25, model 1)",
+            "cpu_capability": "AVX2", "resumed": [{"cpu": "Intel Xeon (family 6, model 143)", "cpu_capability": "AVX512"}]}
+    (run / "run.json").write_text(json.dumps(info))
+    # 21 epochs of 40 s each after a first one of 100 s: the last 10 cost 40 s each
+    walls = [100.0 + 40.0 * i for i in range(21)]
+    (run / "metrics.csv").write_text("epoch,wall_s\n" + "".join(f"{i},{w}\n" for i, w in enumerate(walls)))
+    queue = tmp_path / "queue.txt"
+    queue.write_text("# comment\npython -m herlab a\npython -m herlab b\npython -m herlab c\n")
+    out = subprocess.run([sys.executable, str(REPO / "sweeps" / "campaign_status.py"), str(tmp_path), "--queue",
+                          str(queue)], capture_output=True, text=True, check=True).stdout
+    (row,) = [line for line in out.splitlines() if "seed=0" in line]
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[:3] == ["per_vs_her_200/seed=0", "running", "21 of 200"]
+    assert cells[3] == "AMD EPYC (family 25, model 1), AVX2; Intel Xeon (family 6, model 143), AVX512"
+    assert cells[4] == "40" and cells[5] == f"{179 * 40 / 3600:.1f} h"
+    assert "| 2 more queued |" in out

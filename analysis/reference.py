@@ -1,0 +1,124 @@
+"""A seed document's own numbers (or claims) for an experiment, with the conditions they were measured under.
+
+A reference file (``analysis/references/<preset>.yaml``) is what a report puts beside herlab's numbers: one row per
+cell the seed reports, each naming the env, the variant (the config values that pick herlab's runs of that cell),
+what the seed measured and how, and its budget. For example seed 002's Table 1::
+
+    source: seed 002 (the HER+PER report), Table 1
+    rows:
+      - env: fetch_slide
+        variant: {buffer: her, seeding: shared}
+        value: 0.315
+        measure: final_test  # the trained model over 50 test episodes
+        epochs: 200
+        workers: 1
+        task: FetchSlide-v1
+
+A row has a ``value`` in [0, 1] or, where the seed gives no number, a ``claim`` (its words). :func:`load_reference`
+refuses a file with a bad row before any report is written, naming the file, the row, the key, the value and what is
+allowed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import yaml
+
+# How a seed measured success (the analysis measures herlab's runs the same way):
+# last, the test success of the last evaluation(s); highest and average, over all of training's evaluations (the
+# HER paper's Figure 6); final_test, the final policy over a number of test episodes (seed 002's Table 1).
+MEASURES = ("last", "highest", "average", "final_test")
+ROW_KEYS = {"env", "variant", "value", "claim", "measure", "epochs", "workers", "seeds", "task", "note"}
+
+
+class ReferenceError(ValueError):
+    """A reference file that cannot be used; the message names the file, the row, the key and what is allowed."""
+
+
+@dataclass(frozen=True)
+class ReferenceRow:
+    """One cell a seed reports: its env and variant, its value (or claim), its measure and budget."""
+
+    env: str
+    variant: Dict[str, object]
+    measure: str
+    epochs: int
+    workers: int
+    value: Optional[float] = None
+    claim: Optional[str] = None
+    seeds: Optional[int] = None  # None: the seed does not say
+    task: Optional[str] = None  # the task as the seed ran it (e.g. FetchSlide-v1), where it differs from herlab's
+    note: Optional[str] = None
+
+    def matches(self, config: Dict[str, object]) -> bool:
+        """Whether a run's flat config (``buffer``, ``seeding``, ``env.n_bits``, ...) is of this row's variant."""
+        return all(str(config.get(key)) == str(value) for key, value in self.variant.items())
+
+
+@dataclass(frozen=True)
+class Reference:
+    source: str
+    rows: List[ReferenceRow] = field(default_factory=list)
+
+
+def _fail(path: Path, where: str, key: str, value, allowed: str) -> None:
+    raise ReferenceError(f"{path}: {where}: {key}={value!r} is not allowed: {allowed}")
+
+
+def _positive_int(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 1
+
+
+def load_reference(path: Path) -> Reference:
+    """The reference file at ``path``, every row checked (:class:`ReferenceError` for the first bad one)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as err:
+        raise ReferenceError(f"{path}: cannot be read as YAML ({type(err).__name__})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("source"), str) or not data["source"].strip():
+        raise ReferenceError(f"{path}: a reference file is a mapping with a `source` (the seed and where in it) "
+                             "and `rows`")
+    rows = data.get("rows")
+    if not isinstance(rows, list) or not rows:
+        _fail(path, "the file", "rows", rows, "a non-empty list of rows")
+    parsed = []
+    for index, row in enumerate(rows):
+        where = f"row {index}"
+        if not isinstance(row, dict):
+            _fail(path, where, "row", row, "a mapping of env, variant, value or claim, measure, epochs, workers")
+        unknown = sorted(set(row) - ROW_KEYS)
+        if unknown:
+            _fail(path, where, unknown[0], row[unknown[0]], f"one of the keys {sorted(ROW_KEYS)}")
+        if not isinstance(row.get("env"), str):
+            _fail(path, where, "env", row.get("env"), "the env option herlab runs it as (fetch_slide, bit_flip, ...)")
+        if not isinstance(row.get("variant"), dict) or not row["variant"]:
+            _fail(path, where, "variant", row.get("variant"), "a mapping of config keys to values, e.g. {buffer: her}")
+        value, claim = row.get("value"), row.get("claim")
+        if (value is None) == (claim is None):
+            _fail(path, where, "value", value, "a number in [0, 1] or a `claim` (the seed's words), one of the two")
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
+                                  or not 0.0 <= value <= 1.0):
+            _fail(path, where, "value", value, "a success rate in [0, 1] (31.5% is 0.315)")
+        if claim is not None and (not isinstance(claim, str) or not claim.strip()):
+            _fail(path, where, "claim", claim, "the seed's words, as text")
+        if row.get("measure") not in MEASURES:
+            _fail(path, where, "measure", row.get("measure"), f"one of {list(MEASURES)}")
+        for key in ("epochs", "workers"):
+            if not _positive_int(row.get(key)):
+                _fail(path, where, key, row.get(key), "an integer >= 1 (the seed's budget)")
+        if row.get("seeds") is not None and not _positive_int(row["seeds"]):
+            _fail(path, where, "seeds", row["seeds"], "an integer >= 1, or null where the seed does not say")
+        parsed.append(ReferenceRow(env=row["env"], variant=dict(row["variant"]), measure=row["measure"],
+                                   epochs=row["epochs"], workers=row["workers"],
+                                   value=None if value is None else float(value), claim=claim,
+                                   seeds=row.get("seeds"), task=row.get("task"), note=row.get("note")))
+    return Reference(source=data["source"], rows=parsed)
+
+
+def budget_fraction(row: ReferenceRow, epochs: int, workers: int) -> float:
+    """The share of the seed's budget a herlab run had, in episodes: (epochs x workers) over the seed's."""
+    return (epochs * workers) / (row.epochs * row.workers)

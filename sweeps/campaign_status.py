@@ -1,0 +1,98 @@
+"""What a campaign folder's runs have done and what they still cost, as the Markdown table results/STATUS.md keeps.
+
+    python sweeps/campaign_status.py CAMPAIGN_FOLDER [--queue sweeps/campaign.txt]
+
+One row per run folder (a run.json under CAMPAIGN_FOLDER): its status, epochs done of its budget, the CPU of each
+of its segments (run.json: where it started and each resume), the seconds per epoch of its last 10 epochs and what
+its remaining epochs cost at that speed. With --queue, the queue's lines that no run folder answers yet are counted
+as queued runs. It only reads: nothing is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from pathlib import Path
+from typing import Dict, List, Optional
+
+RECENT_EPOCHS = 10  # the speed a run's remaining epochs are costed at: its last ones, on the machine it is on now
+
+
+def seconds_per_epoch(metrics: Path, recent: int = RECENT_EPOCHS) -> Optional[float]:
+    """The mean wall seconds of the run's last ``recent`` epochs (metrics.csv's cumulative ``wall_s``)."""
+    if not metrics.exists():
+        return None
+    with open(metrics, newline="") as f:
+        rows = [row for row in csv.DictReader(f) if row.get("wall_s")]
+    if len(rows) < 2:
+        return float(rows[0]["wall_s"]) if rows else None
+    window = rows[-(recent + 1):]
+    return (float(window[-1]["wall_s"]) - float(window[0]["wall_s"])) / (len(window) - 1)
+
+
+def cpus(info: dict) -> List[str]:
+    """The CPUs of the run's segments, in order, each once (runs before run.json recorded CPUs: "not recorded")."""
+    seen: List[str] = []
+    for segment in [info] + list(info.get("resumed") or []):
+        cpu = segment.get("cpu") or "not recorded"
+        capability = segment.get("cpu_capability")
+        name = f"{cpu}, {capability}" if capability else cpu
+        if name not in seen:
+            seen.append(name)
+    return seen
+
+
+def run_rows(campaign: Path) -> List[Dict[str, object]]:
+    rows = []
+    for info_path in sorted(campaign.rglob("run.json")):
+        info = json.loads(info_path.read_text())
+        done, planned = int(info.get("epochs_completed") or 0), int(info.get("epochs") or 0)
+        speed = seconds_per_epoch(info_path.parent / "metrics.csv")
+        left = None if speed is None or info.get("status") == "completed" else (planned - done) * speed
+        rows.append({"run": str(info_path.parent.relative_to(campaign)), "status": info.get("status"),
+                     "done": done, "planned": planned, "cpu": "; ".join(cpus(info)), "s_per_epoch": speed,
+                     "left_s": left, "final_test": (info.get("final_test") or {}).get("success_rate")})
+    return rows
+
+
+def queued_lines(queue: Path, rows: List[Dict[str, object]]) -> int:
+    """Queue lines beyond the runs that have folders: each line is one run, so the difference is what has not
+    started."""
+    lines = [line for line in queue.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    return max(0, len(lines) - len(rows))
+
+
+def hours(seconds: Optional[float]) -> str:
+    return "—" if seconds is None else f"{seconds / 3600:.1f} h"
+
+
+def table(rows: List[Dict[str, object]], queued: int = 0) -> str:
+    out = ["| run | status | epochs | CPU | s per epoch (last 10) | left at that speed | final test |",
+           "| --- | --- | ---: | --- | ---: | ---: | ---: |"]
+    for r in rows:
+        speed = "—" if r["s_per_epoch"] is None else f"{r['s_per_epoch']:.0f}"
+        final = "—" if r["final_test"] is None else f"{r['final_test']:.2f}"
+        out.append(f"| {r['run']} | {r['status']} | {r['done']} of {r['planned']} | {r['cpu']} | {speed} | "
+                   f"{hours(r['left_s'])} | {final} |")
+    if queued:
+        out.append(f"| {queued} more queued | not started | | | | | |")
+    return "\n".join(out)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("campaign", type=Path, help="the folder the lanes run in")
+    parser.add_argument("--queue", type=Path, help="the queue the lanes take their lines from")
+    args = parser.parse_args(argv)
+    if not args.campaign.is_dir():
+        print(f"campaign_status: {args.campaign} is not a folder", file=sys.stderr)
+        return 2
+    rows = run_rows(args.campaign)
+    print(table(rows, queued_lines(args.queue, rows) if args.queue else 0))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
