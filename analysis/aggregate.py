@@ -41,7 +41,7 @@ from analysis.stats import (
     FLOAT_TOLERANCE,
     METRIC_NAMES,
     METRICS,
-    final_window_label,
+    Final,
     finite_scores,
     pairwise_wins,
     probability_of_improvement,
@@ -418,14 +418,14 @@ def metrics_display(table: pd.DataFrame, names: Mapping[str, str]) -> pd.DataFra
     return pd.DataFrame(out)
 
 
-def write_aggregates(included: pd.DataFrame, out: Path, last: Optional[int], order: Sequence[str],
+def write_aggregates(included: pd.DataFrame, out: Path, final: Final, order: Sequence[str],
                      styles: Dict[str, dict], labels: Mapping[str, str] = (), reps: int = DEFAULT_REPS,
                      seed: int = 0) -> AggregateFiles:
     """The aggregate files of a report, from the completed runs' long table: aggregate_metrics.csv/.md/.png/.pdf,
     performance_profile.png/.pdf, probability_of_improvement_ci.csv/.md and probability_of_improvement.png/.pdf
     (two or more variants), sample_efficiency.png/.pdf. Aggregates are over the envs every variant ran."""
     result = AggregateFiles()
-    scores_by = {key: finite_scores(values) for key, values in final_scores(included, last).items()}
+    scores_by = {key: finite_scores(values) for key, values in final_scores(included, final).items()}
     scores_by = {key: values for key, values in scores_by.items() if len(values)}
     variants = [v for v in order if any(key[1] == v for key in scores_by)]
     envs = shared_envs(scores_by, variants)
@@ -446,7 +446,8 @@ def write_aggregates(included: pd.DataFrame, out: Path, last: Optional[int], ord
         intervals = f"95% stratified bootstrap CIs ({reps:,} resamples)"
         if seeds[0] == 1:
             intervals += "; an env with 1 seed adds no spread"
-    result.subtitle = f"{scope}; final success: mean of the {final_window_label(last)}\n{intervals}"
+    measure = f"mean of the {final.label()}" if final.measure == "last" else final.label()
+    result.subtitle = f"{scope}; final success: {measure}\n{intervals}"
     curve_subtitle = f"{scope}\n{intervals}"
     per_variant = {v: [scores_by[(e, v)] for e in envs] for v in variants}
 

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Dict, Mapping, Optional, Sequence
 
 from analysis.aggregate import AggregateFiles
+from analysis.stats import Final
 
 FIGURE_TITLES = {
     "learning_curves": "Learning curves",
@@ -29,6 +30,8 @@ FILE_NOTES = {
     "probability_of_improvement_ci.md": "the same over all envs, each pair once (Markdown)",
     "aggregate_metrics.csv": "median, IQM, mean, optimality gap of final success with 95% CIs, per variant",
     "aggregate_metrics.md": "the same (Markdown)",
+    "reference.csv": "herlab beside the seed's own numbers (--reference), each scored by the seed's measure",
+    "reference.md": "the same (Markdown, display names)",
     "summary.md": "the command, and every run left out (failed, running, incomplete) or counted once, with why",
     "README.md": "this page",
 }
@@ -47,13 +50,16 @@ def display_table(shown, labels: Mapping[str, str] = ()) -> str:
     return to_markdown(shown)
 
 
-def command_text(inputs: Sequence[Path], x: str, band: str, last: Optional[int], smooth: int,
-                 labels_path: Optional[Path], reps: int, default_reps: int, vs: Sequence[str] = ()) -> str:
+def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth: int,
+                 labels_path: Optional[Path], reps: int, default_reps: int, vs: Sequence[str] = (),
+                 reference_path: Optional[Path] = None) -> str:
     """The command that writes this report again (options left at their defaults are not repeated, but --x and
     --band are always said)."""
     parts = ["python -m analysis", *map(str, inputs), f"--x {x}", f"--band {band}"]
-    if last is not None:
-        parts.append(f"--last {last}")
+    if final.measure != "last":
+        parts.append(f"--measure {final.measure}")
+    if final.last is not None:
+        parts.append(f"--last {final.last}")
     if smooth > 1:
         parts.append(f"--smooth {smooth}")
     if labels_path is not None:
@@ -61,6 +67,8 @@ def command_text(inputs: Sequence[Path], x: str, band: str, last: Optional[int],
     if reps != default_reps:
         parts.append(f"--bootstrap-reps {reps}")
     parts += [f"--vs {key}" for key in vs]
+    if reference_path is not None:
+        parts.append(f"--reference {reference_path}")
     return " ".join(parts)
 
 
@@ -86,7 +94,8 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                 variant_names: Mapping[str, str], seeds: Mapping[str, str], final: str, curve_caption: str,
                 aggregate: Optional[AggregateFiles], results_markdown: Optional[str],
                 written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "",
-                final_markdown: Optional[str] = None) -> str:
+                final_markdown: Optional[str] = None, reference_markdown: Optional[str] = None,
+                reference_source: Optional[str] = None) -> str:
     """``against``: each --vs key's table in Markdown (its figure is in ``out``); ``final_markdown``: the
     final_success table."""
     left_out: Dict[str, int] = {}
@@ -126,6 +135,10 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
         for key in against:
             lines += _figure(vs_stem(key), f"Final success against {key}: {against_caption}", out)
         lines += ["## Tables", ""]
+        if reference_markdown:
+            lines += [f"### herlab beside {reference_source} ([reference.md](reference.md))", "",
+                      "Each of herlab's cells scored by the seed's own measure; the last column: herlab's episodes as a "
+                      "share of the seed's.", "", reference_markdown, ""]
         if final_markdown:
             lines += ["### Final success per variant and env ([final_success.md](final_success.md))", "",
                       final_markdown, ""]

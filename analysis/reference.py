@@ -62,6 +62,7 @@ class ReferenceRow:
 class Reference:
     source: str
     rows: List[ReferenceRow] = field(default_factory=list)
+    path: Optional[Path] = None  # the file it was read from
 
 
 def _fail(path: Path, where: str, key: str, value, allowed: str) -> None:
@@ -116,7 +117,7 @@ def load_reference(path: Path) -> Reference:
                                    epochs=row["epochs"], workers=row["workers"],
                                    value=None if value is None else float(value), claim=claim,
                                    seeds=row.get("seeds"), task=row.get("task"), note=row.get("note")))
-    return Reference(source=data["source"], rows=parsed)
+    return Reference(source=data["source"], rows=parsed, path=path)
 
 
 def budget_fraction(row: ReferenceRow, epochs: int, workers: int) -> float:

@@ -16,7 +16,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 from analysis.figures import BAND_LABELS, X_LABELS, plot_learning_curves
 from analysis.runs import RunSet, load_runs, long_table, variant_keys
-from analysis.stats import FINAL_PERCENT
+from analysis.stats import FINAL_PERCENT, MEASURES, Final
 from analysis.tables import (budget_warnings, curves, display_results, final_success_display, improvement_table,
                              results_table, to_latex, to_markdown)
 
@@ -29,16 +29,35 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument("--x", choices=sorted(X_LABELS), default="env_steps", help="x axis of the curves")
     parser.add_argument("--band", choices=sorted(BAND_LABELS), default="iqr",
                         help="iqr: median with 25-75%% band (default); ci: mean with 95%% bootstrap CI")
+    parser.add_argument("--measure", choices=MEASURES, default="last",
+                        help="how each run is scored: last (default): the mean of its last evaluations, the end of "
+                             "training; highest, average: over all its evaluations (the HER paper's Figure 6); "
+                             "final_test: its final policy's test (budget.final_test_episodes; seed 002's Table 1)")
     parser.add_argument("--last", type=int, default=None,
-                        help=f"final success = mean of each run's last N evaluations (the HGR authors' measure; "
-                             f"all of them where a run has fewer); default: its last {FINAL_PERCENT}%% (at least one)")
+                        help=f"with --measure last: the mean of each run's last N evaluations (the HGR authors' "
+                             f"measure; all of them where a run has fewer); default: its last {FINAL_PERCENT}%% "
+                             "(at least one)")
     parser.add_argument("--vs", action="append", default=[], metavar="KEY",
                         help="also draw and tabulate final success against KEY, a numeric key that tells variants "
                              "apart (env.n_bits: the HER paper's bit-flipping figure; k); repeatable")
+    parser.add_argument("--reference", type=Path, default=None, metavar="FILE.yaml",
+                        help="a seed's own numbers (analysis/references/PRESET.yaml): reference.md puts herlab's "
+                             "runs beside them, each scored by the seed's measure, with the share of its budget")
     add_figure_arguments(parser)
     args = parser.parse_args(argv)
     if args.last is not None and args.last < 1:
         parser.error(f"--last={args.last} is not allowed: an integer >= 1")
+    if args.last is not None and args.measure != "last":
+        parser.error(f"--last={args.last} is not allowed with --measure {args.measure}: it is the window of "
+                     "--measure last")
+    args.final = Final(args.measure, args.last)
+    if args.reference is not None:
+        from analysis.reference import ReferenceError, load_reference
+
+        try:
+            args.reference = load_reference(args.reference)
+        except ReferenceError as err:
+            parser.error(str(err))
     return args
 
 
@@ -94,13 +113,13 @@ def check_vs_keys(run_set: RunSet, keys: Sequence[str]) -> Optional[str]:
     return None
 
 
-def write_final_against(included, key: str, out: Path, band: str, last: Optional[int], names) -> Tuple[List[Path], str]:
+def write_final_against(included, key: str, out: Path, band: str, final: Final, names) -> Tuple[List[Path], str]:
     """The figure and tables of final success against ``key``: their paths, and the table in Markdown."""
     from analysis import figures
     from analysis.readme import vs_stem
     from analysis.tables import final_against, final_against_display
 
-    frame = final_against(included, key, last)
+    frame = final_against(included, key, final)
     stem = out / vs_stem(key)
     frame.to_csv(stem.with_suffix(".csv"), index=False)
     shown = final_against_display(frame, figures.axis_name(key), figures.display_names(list(frame.series), names),
@@ -111,9 +130,9 @@ def write_final_against(included, key: str, out: Path, band: str, last: Optional
     return written + [stem.with_suffix(".csv"), stem.with_suffix(".md")], markdown
 
 
-def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[int], inputs: Sequence[Path],
+def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, inputs: Sequence[Path],
                  smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0,
-                 vs: Sequence[str] = ()) -> List[Path]:
+                 vs: Sequence[str] = (), reference=None) -> List[Path]:
     """Write the report folder; returns the files written. ``labels``: a --labels path or a mapping of display
     names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS); ``vs``: keys to draw
     final success against (checked first with :func:`check_vs_keys`)."""
@@ -134,7 +153,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
     written.append(out / "runs.csv")
 
     included = table[table.status == "completed"]
-    results = improvement = aggregate = final_markdown = None
+    results = improvement = aggregate = final_markdown = reference_markdown = None
     order: List[str] = []
     against: Dict[str, str] = {}  # --vs key -> its table in Markdown
     curve_caption = ""
@@ -145,9 +164,9 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
         written += plot_learning_curves(env_curves, out / "learning_curves", x, band, smooth=smooth, labels=names,
                                         order=order, styles=styles)
         curve_caption = figures.learning_curve_caption(env_curves, band, smooth)
-        results = results_table(included, last=last)
+        results = results_table(included, final)
         results.to_csv(out / "results.csv", index=False)
-        shown = display_results(results, last)
+        shown = display_results(results, final)
         (out / "results.md").write_text(to_markdown(shown))
         (out / "results.tex").write_text(to_latex(shown))
         written += [out / "results.csv", out / "results.md", out / "results.tex"]
@@ -157,20 +176,32 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
         (out / "final_success.md").write_text(final_markdown)
         (out / "final_success.tex").write_text(to_latex(final_shown, text_columns=1))
         written += [out / "final_success.md", out / "final_success.tex"]
-        improvement = improvement_table(included, last=last)
+        improvement = improvement_table(included, final)
         if not improvement.empty:
             improvement.to_csv(out / "probability_of_improvement.csv", index=False)
             shown_pi = improvement.assign(p_x_better=improvement.p_x_better.map("{:.2f}".format))
             (out / "probability_of_improvement.md").write_text(to_markdown(shown_pi))
             written += [out / "probability_of_improvement.csv", out / "probability_of_improvement.md"]
-        aggregate = write_aggregates(included, out, last, order, styles, names, reps=reps, seed=seed)
+        aggregate = write_aggregates(included, out, final, order, styles, names, reps=reps, seed=seed)
         written += aggregate.written
         for key in vs:
-            files, against[key] = write_final_against(included, key, out, band, last, names)
+            files, against[key] = write_final_against(included, key, out, band, final, names)
             written += files
+        if reference is not None:
+            from analysis.tables import reference_display, reference_table
+
+            configs = {str(run.folder): run.config for run in run_set.included}
+            frame = reference_table(included, configs, reference)
+            frame.to_csv(out / "reference.csv", index=False)
+            reference_markdown = to_markdown(reference_display(
+                frame, {e: figures.env_display(str(e), names) for e in set(frame.env)},
+                figures.display_names(list(frame.variant), names)))
+            (out / "reference.md").write_text(reference_markdown)
+            written += [out / "reference.csv", out / "reference.md"]
     summary = out / "summary.md"
-    command = command_text(inputs, x, band, last, smooth, labels_path, reps, DEFAULT_REPS, vs)
-    summary.write_text(summary_text(run_set, command, x, band, last, results, written + [summary]))
+    command = command_text(inputs, x, band, final, smooth, labels_path, reps, DEFAULT_REPS, vs,
+                           reference.path if reference is not None else None)
+    summary.write_text(summary_text(run_set, command, x, band, final, results, written + [summary]))
     written.append(summary)
 
     readme = out / "README.md"
@@ -180,23 +211,31 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, last: Optional[i
     readme.write_text(readme_text(
         out, command, run_set,
         variant_keys(run_set.included or run_set.runs), {e: figures.env_display(e, names) for e in envs},
-        figures.display_names(order, names), seeds, final_description(last), curve_caption, aggregate,
-        display_table(display_results(results, last), names) if results is not None else None,
+        figures.display_names(order, names), seeds, final_description(final), curve_caption, aggregate,
+        display_table(display_results(results, final), names) if results is not None else None,
         written + [readme], against=against, against_caption=figures.final_against_subtitle(band),
-        final_markdown=final_markdown))
+        final_markdown=final_markdown, reference_markdown=reference_markdown,
+        reference_source=reference.source if reference is not None else None))
     written.append(readme)
     return written
 
 
-def final_description(last: Optional[int]) -> str:
+def final_description(final: Final) -> str:
     """What "final success" means in this report, in one sentence."""
-    if last is None:
+    if final.measure == "highest":
+        return "the highest test success over each run's evaluations, the whole of training (the HER paper's Figure 6)"
+    if final.measure == "average":
+        return "the mean test success over each run's evaluations, the whole of training (the HER paper's Figure 6)"
+    if final.measure == "final_test":
+        return ("each run's final policy over its final test episodes (run.json's final_test, seed 002's Table 1); "
+                "a run without one has no score")
+    if final.last is None:
         return (f"the mean of the last {FINAL_PERCENT}% of each run's evaluations (rounded down, at least one), so "
                 "at the end of training")
-    return f"the mean of the last {last} evaluations of each run (all of them where a run has fewer)"
+    return f"the mean of the last {final.last} evaluations of each run (all of them where a run has fewer)"
 
 
-def summary_text(run_set, command, x, band, last, results, written) -> str:
+def summary_text(run_set, command, x, band, final, results, written) -> str:
     """summary.md: the command, what was counted and how, warnings, every run left out or dropped with why, the
     results table and the files written."""
     keys = variant_keys(run_set.included or run_set.runs)
@@ -204,7 +243,7 @@ def summary_text(run_set, command, x, band, last, results, written) -> str:
     lines.append(f"Runs found: {len(run_set.runs)}; included (completed): {len(run_set.included)}; "
                  f"not included: {len(run_set.excluded)}; duplicates counted once: {len(run_set.duplicates)}.")
     lines.append(f"Variants are told apart by: {', '.join(keys) if keys else '(nothing varies but env and seed)'}.")
-    lines.append(f"Curves: {BAND_LABELS[band]}, against {X_LABELS[x]}. Final success: {final_description(last)}; "
+    lines.append(f"Curves: {BAND_LABELS[band]}, against {X_LABELS[x]}. Final success: {final_description(final)}; "
                  "\"final over\" and \"final at\" say per row how many evaluations and which budget that is. "
                  "Steps to 50/75/95%: the first evaluation at which the mean curve over seeds reaches it.")
     if run_set.excluded:
@@ -229,7 +268,7 @@ def summary_text(run_set, command, x, band, last, results, written) -> str:
         lines += ["", "## Folders reached more than once, read once", ""]
         lines += [f"- {alias} is {real}" for alias, real in run_set.aliases]
     if results is not None:
-        lines += ["", "## Results", "", to_markdown(display_results(results, last))]
+        lines += ["", "## Results", "", to_markdown(display_results(results, final))]
     lines += ["", "## Files", ""] + [f"- {p.name}" for p in written]
     return "\n".join(lines) + "\n"
 
@@ -257,8 +296,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return 2
     out = args.out or args.paths[0] / "report"
     try:
-        written = write_report(run_set, out, args.x, args.band, args.last, args.paths, smooth=args.smooth,
-                               labels=args.labels, reps=args.bootstrap_reps, vs=args.vs)
+        written = write_report(run_set, out, args.x, args.band, args.final, args.paths, smooth=args.smooth,
+                               labels=args.labels, reps=args.bootstrap_reps, vs=args.vs, reference=args.reference)
     except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
         print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
         return 2

@@ -51,6 +51,7 @@ class Run:
     reason: str = ""  # why a run is not completed
     metrics: Optional[pd.DataFrame] = None
     duplicate_of: Optional[Path] = None  # for status duplicate: the folder of the run that is counted instead
+    final_test: Optional[float] = None  # run.json's final_test success rate (budget.final_test_episodes > 0)
 
 
 @dataclass
@@ -302,7 +303,9 @@ def _read_run(folder: Path) -> Run:
     planned = _integer(config.get("budget.epochs"))
     if planned is not None and len(metrics) < planned:
         return Run(folder, config, "incomplete", f"{len(metrics)} of {planned} epochs in metrics.csv", metrics)
-    return Run(folder, config, "completed", "", metrics)
+    final_test = info.get("final_test")
+    final_rate = final_test.get("success_rate") if isinstance(final_test, dict) else None
+    return Run(folder, config, "completed", "", metrics, final_test=None if final_rate is None else float(final_rate))
 
 
 def _integer(value) -> Optional[int]:
@@ -427,6 +430,8 @@ def long_table(run_set: RunSet) -> pd.DataFrame:
         frame["variant_rank"] = rank[variant_label(run.config, keys)]
         frame["status"] = run.status
         frame["folder"] = str(run.folder)
+        if any(r.final_test is not None for r in runs):  # a column only where a run tested its final policy
+            frame["final_test"] = run.final_test
         frames.append(frame)
     table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
     first = columns + ["variant", "variant_rank", "status", "folder"]

@@ -6,6 +6,7 @@ the few estimators herlab needs are written here and tested against hand-compute
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
@@ -128,3 +129,46 @@ def summarize_scores(scores: Sequence[float], seed: int = 0) -> Dict[str, float]
         low, high = stratified_bootstrap_ci([values], seed=seed)
         summary.update(std=float(values.std(ddof=1)), iqm_low=low, iqm_high=high)
     return summary
+
+
+# How a report scores each run (``--measure``): see :class:`Final`.
+MEASURES = ("last", "highest", "average", "final_test")
+MEASURE_LABELS = {"highest": "highest over training", "average": "average over training",
+                  "final_test": "final policy's test"}
+
+
+@dataclass(frozen=True)
+class Final:
+    """How a run's success is scored wherever a report compares runs (tables, aggregates, P(X > Y)).
+
+    ``last`` (the default): the mean of its last evaluations (``last`` of them; by default the last 10%), the end of
+    training. ``highest`` and ``average``: the highest and the mean test success over all of its evaluations, the HER
+    paper's two measures in its Figure 6. ``final_test``: its final policy's test over
+    ``budget.final_test_episodes`` episodes (run.json's ``final_test``; seed 002's Table 1); a run without one has
+    no score.
+    """
+
+    measure: str = "last"
+    last: Optional[int] = None
+
+    def score(self, success_rate: Sequence[float], final_test: Optional[float] = None) -> float:
+        values = np.asarray(success_rate, dtype=float)
+        if self.measure == "final_test":
+            return float("nan") if final_test is None or np.isnan(final_test) else float(final_test)
+        if values.size == 0:
+            return float("nan")
+        if self.measure == "highest":
+            return float(values.max())
+        if self.measure == "average":
+            return float(values.mean())
+        return final_score(values, self.last)
+
+    def evals_used(self, n_evals: int) -> int:
+        """How many of a run's ``n_evals`` evaluations its score is taken over (0 for ``final_test``)."""
+        if self.measure == "last":
+            return final_window(n_evals, self.last)
+        return n_evals if self.measure in ("highest", "average") else 0
+
+    def label(self) -> str:
+        """The measure in words, for column headers: "last 10% of evals", "highest over training", ..."""
+        return final_window_label(self.last) if self.measure == "last" else MEASURE_LABELS[self.measure]

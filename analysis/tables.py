@@ -14,10 +14,8 @@ import pandas as pd
 
 from analysis.runs import value_sort_key, variant_label, variant_pairs
 from analysis.stats import (
+    Final,
     bootstrap_mean_ci,
-    final_score,
-    final_window,
-    final_window_label,
     finite_scores,
     probability_of_improvement,
     steps_to_threshold,
@@ -66,20 +64,21 @@ def curves(table: pd.DataFrame, x: str = "env_steps") -> Dict[tuple, dict]:
     return out
 
 
-def run_finals(table: pd.DataFrame, last: Optional[int] = None) -> pd.DataFrame:
-    """Per run, in report order: env, variant, folder, seed, ``final`` (its final success, the mean of its last
-    :func:`analysis.stats.final_window` evaluations: ``last``, by default the last 10%), ``evals`` (how many it
-    has), ``evals_used`` (how many ``final`` averages), and the budget at which it is taken: ``final_epoch`` and
-    ``final_env_steps`` of its last evaluation."""
+def run_finals(table: pd.DataFrame, final: Final = Final()) -> pd.DataFrame:
+    """Per run, in report order: env, variant, folder, seed, ``final`` (its score by ``final``'s measure: by
+    default the mean of its last 10% of evaluations), ``evals`` (how many it has), ``evals_used`` (how many the
+    score is taken over), and the budget at which it is taken: ``final_epoch`` and ``final_env_steps`` of its last
+    evaluation."""
     rows = []
     for (env, variant), group in _groups(table):
         for folder, run in group.groupby("folder", sort=True):
             run = run.sort_values("epoch")
             success = run.success_rate.to_numpy(float)
+            final_test = run["final_test"].iloc[0] if "final_test" in run.columns else None
             rows.append({"env": env, "variant": variant, "folder": folder,
                          "seed": run["seed"].iloc[0] if "seed" in run.columns else None,
-                         "final": final_score(success, last), "evals": len(success),
-                         "evals_used": final_window(len(success), last), "final_epoch": run.epoch.iloc[-1],
+                         "final": final.score(success, final_test), "evals": len(success),
+                         "evals_used": final.evals_used(len(success)), "final_epoch": run.epoch.iloc[-1],
                          "final_env_steps": run.env_steps.iloc[-1]})
     columns = ["env", "variant", "folder", "seed", "final", "evals", "evals_used", "final_epoch", "final_env_steps"]
     return pd.DataFrame(rows, columns=columns)
@@ -93,12 +92,12 @@ def _window_columns(finals: pd.DataFrame) -> dict:
             "final_env_steps_max": float(finals.final_env_steps.max())}
 
 
-def results_table(table: pd.DataFrame, last: Optional[int] = None, seed: int = 0) -> pd.DataFrame:
+def results_table(table: pd.DataFrame, final: Final = Final(), seed: int = 0) -> pd.DataFrame:
     """Per env x variant: seeds, final success (see :func:`run_finals`) as mean, std, IQM with a 95% stratified
     bootstrap CI (std and CI NaN for one seed), what it is taken over (evaluations, env steps of the last one), and
     the env steps at which the mean curve over seeds first reaches 50/75/95% success."""
     rows = []
-    finals = run_finals(table, last)
+    finals = run_finals(table, final)
     env_curves = curves(table, "env_steps")
     for (env, variant), runs in finals.groupby(["env", "variant"], sort=False):
         summary = summarize_scores(runs.final, seed=seed)
@@ -134,7 +133,7 @@ def series_label(variant: str, key: str, algo=None, buffer=None) -> str:
     return variant_label({"algo": algo, "buffer": buffer, **rest}, list(rest))
 
 
-def final_against(table: pd.DataFrame, key: str, last: Optional[int] = None) -> pd.DataFrame:
+def final_against(table: pd.DataFrame, key: str, final: Final = Final()) -> pd.DataFrame:
     """Final success against a numeric variant key (the HER paper's success against the number of bits, or
     against k): one row per env x series x value of ``key``, where a series is the variant without its ``key``
     part (:func:`series_label`). Columns: env, series, value, seeds, mean, std, median, q25, q75, ci_low and
@@ -142,7 +141,7 @@ def final_against(table: pd.DataFrame, key: str, last: Optional[int] = None) -> 
     final success, see :func:`run_finals`, in seed order, ";"-joined). As in :func:`results_table`, a NaN score
     is left out of the statistics (``seeds`` counts the scores that are numbers). Rows come envs alphabetically,
     series in the order of their first variant, values ascending."""
-    finals = run_finals(table, last)
+    finals = run_finals(table, final)
     per_run = table.drop_duplicates("folder").set_index("folder")
     finals["value"] = [float(per_run.at[f, key]) for f in finals.folder]
     finals["series"] = [series_label(v, key, per_run.at[f, "algo"], per_run.at[f, "buffer"])
@@ -180,19 +179,19 @@ def final_against_display(frame: pd.DataFrame, key_name: str, series_names, env_
     return pd.DataFrame(out)
 
 
-def final_scores(table: pd.DataFrame, last: Optional[int] = None) -> Dict[tuple, np.ndarray]:
+def final_scores(table: pd.DataFrame, final: Final = Final()) -> Dict[tuple, np.ndarray]:
     """(env, variant) -> the final success of each of its runs (see :func:`run_finals`), in report order."""
-    finals = run_finals(table, last)
+    finals = run_finals(table, final)
     return {key: runs.final.to_numpy(float) for key, runs in finals.groupby(["env", "variant"], sort=False)}
 
 
-def improvement_table(table: pd.DataFrame, last: Optional[int] = None) -> pd.DataFrame:
+def improvement_table(table: pd.DataFrame, final: Final = Final()) -> pd.DataFrame:
     """P(X > Y) of final success for every ordered pair of variants, per env and over all envs, with the seeds
     compared on each side (``seeds_x``, ``seeds_y``).
 
     NaN scores are left out (see :func:`analysis.stats.finite_scores`), never compared as losses or ties; where a
     side has no score left, P is NaN (and the "all envs" row too, which would otherwise leave that env out)."""
-    scores = {key: finite_scores(values) for key, values in final_scores(table, last).items()}
+    scores = {key: finite_scores(values) for key, values in final_scores(table, final).items()}
     envs = sorted({env for env, _ in scores}, key=str)
     nan = float("nan")
     rows = []
@@ -261,11 +260,20 @@ def _iqm_ci(value, low, high, n) -> str:
     return f"{value:.3f} [{low:.3f}, {high:.3f}]"
 
 
-def display_results(results: pd.DataFrame, last: Optional[int] = None) -> pd.DataFrame:
-    """The results table as strings, for Markdown and LaTeX. Headers name the final-success window and the
-    statistic of the steps-to columns; "final over" and "final at" say per row what final success is taken over."""
+def _final_over(final: Final, used_min, used_max, evals_min, evals_max) -> str:
+    """What a results row's scores are taken over, in words."""
+    if final.measure == "final_test":
+        return "the final policy's test"
+    if final.measure == "last":
+        return f"last {_span(used_min, used_max)} of {_span(evals_min, evals_max)} evals"
+    return f"all {_span(evals_min, evals_max)} evals"
+
+
+def display_results(results: pd.DataFrame, final: Final = Final()) -> pd.DataFrame:
+    """The results table as strings, for Markdown and LaTeX. Headers name the measure and the statistic of the
+    steps-to columns; "final over" and "final at" say per row what final success is taken over."""
     seeds = results.seeds.astype(int)
-    window = final_window_label(last)
+    window = final.label()
     return pd.DataFrame({
         "env": results.env,
         "variant": results.variant,
@@ -274,12 +282,62 @@ def display_results(results: pd.DataFrame, last: Optional[int] = None) -> pd.Dat
                                                    zip(results["mean"], results["std"], seeds)],
         "IQM [95% CI]": [_iqm_ci(q, lo, hi, n) for q, lo, hi, n in
                          zip(results.iqm, results.iqm_low, results.iqm_high, seeds)],
-        "final over": [f"last {_span(u0, u1)} of {_span(e0, e1)} evals" for u0, u1, e0, e1 in
+        "final over": [_final_over(final, u0, u1, e0, e1) for u0, u1, e0, e1 in
                        zip(results.evals_used_min, results.evals_used_max, results.evals_min, results.evals_max)],
         "final at (env steps)": [_span(lo, hi, _count) for lo, hi in
                                  zip(results.final_env_steps_min, results.final_env_steps_max)],
         **{f"env steps to {int(t * 100)}% ({STEPS_STATISTIC})": [_steps(v) for v in results[f"steps_to_{int(t * 100)}"]]
            for t in THRESHOLDS},
+    })
+
+
+def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) -> pd.DataFrame:
+    """herlab beside a seed's own numbers: one row per row of ``reference`` (:mod:`analysis.reference`), herlab's
+    runs of that env and variant scored by the seed's own measure. ``configs``: each run folder's flat config.
+    Columns: env, variant (the reference's, as key=value), seed_value, seed_claim, measure, seed_epochs,
+    seed_workers, seed_seeds, seeds (herlab's), mean, std, epochs, workers (herlab's, the most any run had) and
+    fraction (herlab's episodes over the seed's: epochs x workers)."""
+    from analysis.reference import budget_fraction
+
+    rows = []
+    folders = list(dict.fromkeys(table.folder))
+    for ref in reference.rows:
+        chosen = [f for f in folders if str(configs[f].get("env")) == ref.env and ref.matches(configs[f])]
+        runs = table[table.folder.isin(chosen)]
+        finals = run_finals(runs, Final(ref.measure)) if not runs.empty else None
+        summary = summarize_scores(finals.final if finals is not None else [])
+        epochs = int(finals.final_epoch.max()) + 1 if finals is not None else None
+        workers = max(int(configs[f].get("budget.workers") or 1) for f in chosen) if chosen else None
+        rows.append({"env": ref.env, "variant": ", ".join(f"{k}={v}" for k, v in ref.variant.items()),
+                     "seed_value": ref.value, "seed_claim": ref.claim, "measure": ref.measure,
+                     "seed_epochs": ref.epochs, "seed_workers": ref.workers, "seed_seeds": ref.seeds,
+                     "seeds": summary["n"], "mean": summary["mean"], "std": summary["std"], "epochs": epochs,
+                     "workers": workers,
+                     "fraction": budget_fraction(ref, epochs, workers) if epochs is not None else None})
+    return pd.DataFrame(rows)
+
+
+def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:
+    """:func:`reference_table` as strings: the seed's value (or claim) and budget beside herlab's, with the share
+    of the seed's budget herlab ran."""
+    def seed_cell(r):
+        return f"{r.seed_value:.3f}" if not _missing(r.seed_value) else f"“{r.seed_claim}”"
+
+    def budget(epochs, workers, seeds=None):
+        if _missing(epochs):
+            return "—"
+        text = f"{int(epochs)} epochs × {int(workers)} worker{'s' if int(workers) > 1 else ''}"
+        return text + ("" if seeds is None or _missing(seeds) else f", {int(seeds)} seeds")
+
+    return pd.DataFrame({
+        "env": [env_names.get(e, e) for e in frame.env],
+        "variant": [variant_names.get(v, v) for v in frame.variant],
+        "measure": [Final(m).label() for m in frame.measure],
+        "seed's value": [seed_cell(r) for r in frame.itertuples()],
+        "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
+        "herlab, mean ± std": [_mean_std(m, s, n) for m, s, n in zip(frame["mean"], frame["std"], frame.seeds)],
+        "herlab's budget": [budget(r.epochs, r.workers) for r in frame.itertuples()],
+        "of the seed's budget": ["—" if _missing(f) else f"{f:.0%}" for f in frame.fraction],
     })
 
 

@@ -14,6 +14,7 @@ from analysis import aggregate, figures
 from analysis.figures import plot_final_against, uses_log_axis
 from analysis.report import add_figure_arguments, write_report
 from analysis.runs import load_runs, long_table
+from analysis.stats import Final
 from analysis.tables import final_against
 
 from test_analysis import make_run
@@ -275,7 +276,7 @@ def test_report_writes_every_figure_as_png_and_pdf_and_a_readme(tmp_path):
     labels = tmp_path / "labels.yaml"
     labels.write_text('fetch_slide: Slide\n"buffer=per": PER\n')
     out = tmp_path / "report"
-    written = write_report(load_runs([sweep]), out, "env_steps", "iqr", None, [sweep], smooth=2, labels=labels,
+    written = write_report(load_runs([sweep]), out, "env_steps", "iqr", Final(), [sweep], smooth=2, labels=labels,
                            reps=REPS)
     stems = ("learning_curves", "aggregate_metrics", "performance_profile", "probability_of_improvement",
              "sample_efficiency")
@@ -310,7 +311,7 @@ def test_report_with_one_seed_and_left_out_runs(tmp_path):
     sweep = _sweep(tmp_path / "sweep", envs=("bit_flip",), buffers=("uniform", "her"), seeds=1, epochs=2)
     make_run(sweep, "failed", [0.0], buffer="her", seed=5, env="bit_flip", status="failed")
     out = tmp_path / "report"
-    write_report(load_runs([sweep]), out, "epoch", "ci", 1, [sweep], reps=REPS)
+    write_report(load_runs([sweep]), out, "epoch", "ci", Final(last=1), [sweep], reps=REPS)
     readme = (out / "README.md").read_text()
     assert "3 found, 2 included" in readme and "1 left out (1 failed)" in readme
     assert "1 seed: no CI" in (out / "aggregate_metrics.md").read_text()
@@ -322,7 +323,7 @@ def test_report_with_one_seed_and_left_out_runs(tmp_path):
 def test_report_with_no_completed_run_has_a_readme_and_no_figures(tmp_path):
     make_run(tmp_path / "sweep", "failed", [0.0], status="failed")
     out = tmp_path / "report"
-    write_report(load_runs([tmp_path / "sweep"]), out, "env_steps", "iqr", None, [tmp_path / "sweep"], reps=REPS)
+    write_report(load_runs([tmp_path / "sweep"]), out, "env_steps", "iqr", Final(), [tmp_path / "sweep"], reps=REPS)
     assert "nothing to draw" in (out / "README.md").read_text()
     assert not list(out.glob("*.png"))
 

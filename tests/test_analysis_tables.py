@@ -18,7 +18,7 @@ import pytest
 
 from analysis.report import main as analysis_main
 from analysis.runs import load_runs, long_table
-from analysis.stats import final_score, final_window, summarize_scores
+from analysis.stats import Final, final_score, final_window, summarize_scores
 from analysis.tables import final_against, final_against_display, improvement_table, variant_order
 
 from conftest import REPO
@@ -311,7 +311,7 @@ def k_sweep(root):
 def test_final_against_a_numeric_key_by_hand(tmp_path):
     finals = k_sweep(tmp_path)
     table = long_table(load_runs([tmp_path]))
-    frame = final_against(table, "k", last=1)
+    frame = final_against(table, "k", Final(last=1))
     assert list(zip(frame.series, frame.value)) == [("buffer=her", 1), ("buffer=her", 4), ("buffer=her", 16),
                                                     ("buffer=uniform", 1), ("buffer=uniform", 4)]
     for row in frame.itertuples():
@@ -379,3 +379,49 @@ def test_final_success_table_by_hand(tmp_path):
     assert tex.startswith(r"\begin{tabular}{lrr}") and r"HER & 0.700 $\pm$ 0.141 & 0.950 $\pm$ 0.071 \\" in tex
     readme = (tmp_path / "r" / "README.md").read_text()
     assert "### Final success per variant and env" in readme and lines[3] in readme
+
+
+# -- measures as the seeds measured ------------------------------------------------------------------------------
+
+
+def test_highest_and_average_over_training_have_known_answers(tmp_path):
+    """The HER paper's Figure 6 measures: the highest and the mean test success over all of a run's evaluations."""
+    make_run(tmp_path, "her-0", [0.2, 0.9, 0.4, 0.5], seed=0)
+    make_run(tmp_path, "her-1", [0.0, 0.3, 0.6, 0.3], seed=1)
+    code, results, markdown, summary = report(tmp_path, "--measure", "highest")
+    assert code == 0 and results["mean"].iloc[0] == pytest.approx((0.9 + 0.6) / 2)
+    assert "final success (highest over training), mean ± std" in markdown and "all 4 evals" in markdown
+    assert "the highest test success over each run's evaluations" in summary and "--measure highest" in summary
+    code, results, markdown, _ = report(tmp_path, "--measure", "average", out=tmp_path / "average")
+    assert results["mean"].iloc[0] == pytest.approx((0.5 + 0.3) / 2)
+    assert "final success (average over training), mean ± std" in markdown
+    code, results, _, _ = report(tmp_path, out=tmp_path / "last")  # the default is unchanged: the last evaluation
+    assert results["mean"].iloc[0] == pytest.approx((0.5 + 0.3) / 2) and Final().measure == "last"
+    assert Final("highest").score([0.1, 0.7, 0.2]) == 0.7 and Final("average").score([0.1, 0.7, 0.1]) == 0.3
+
+
+def test_final_test_is_each_runs_final_policy_from_run_json(tmp_path):
+    """seed 002's Table 1 measure: run.json's final_test (budget.final_test_episodes); runs.csv gains the column
+    only where a run has one."""
+    for seed, rate in enumerate([0.42, 0.5]):
+        folder = make_run(tmp_path, f"per-{seed}", [0.1, 0.2], seed=seed)
+        info = json.loads((folder / "run.json").read_text())
+        info["final_test"] = {"episodes": 50, "success_rate": rate, "after_epochs": 2}
+        (folder / "run.json").write_text(json.dumps(info))
+    code, results, markdown, summary = report(tmp_path, "--measure", "final_test")
+    assert code == 0 and results["mean"].iloc[0] == pytest.approx(0.46)
+    assert "the final policy's test" in markdown and "final_test" in pd.read_csv(tmp_path / "report" / "runs.csv")
+    plain = tmp_path / "plain"
+    make_run(plain, "her-0", [0.1, 0.2])
+    code, results, _, _ = report(plain, "--measure", "final_test")
+    assert np.isnan(results["mean"].iloc[0])  # no final test: no score, never a 0
+    assert "final_test" not in pd.read_csv(plain / "report" / "runs.csv").columns
+
+
+def test_last_n_is_refused_with_another_measure(tmp_path, capsys):
+    make_run(tmp_path, "her-0", [0.1, 0.2])
+    with pytest.raises(SystemExit) as err:
+        analysis_main([str(tmp_path), "--measure", "highest", "--last", "2"])
+    assert err.value.code == 2
+    assert "--last=2 is not allowed with --measure highest" in capsys.readouterr().err
+    assert not (tmp_path / "report").exists()
