@@ -9,6 +9,7 @@ typo in the last value of a list does not surface hours into a sweep, after the 
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import os
 import sys
@@ -89,12 +90,13 @@ def first_line(err: BaseException) -> str:
 
 
 def repeated_jobs(configs: Dict[int, Config]) -> List[List[int]]:
-    """Groups of two or more jobs (by index) with the same config hash: the same run, which would train in one
-    folder (the keys that do not change results, such as ``torch_threads``, are not in folder names either)."""
-    by_hash: Dict[str, List[int]] = {}
+    """Groups of two or more jobs (by index) whose configs are the same in every value: one run twice. Jobs that
+    differ only in keys that do not change results (``torch_threads=1,2``) are not refused: a sweep may time them
+    in folders of their own, and in one folder the second is skipped as completed, saying so."""
+    by_config: Dict[str, List[int]] = {}
     for index, typed in configs.items():
-        by_hash.setdefault(config_hash(typed), []).append(index)
-    return [group for group in by_hash.values() if len(group) > 1]
+        by_config.setdefault(json.dumps(dataclasses.asdict(typed), sort_keys=True, default=str), []).append(index)
+    return [group for group in by_config.values() if len(group) > 1]
 
 
 def record_refusal(sweep_dir: Path, run_dir: Path, err: BaseException) -> None:
@@ -173,7 +175,7 @@ class SweepSummary(Callback):
         repeated = [] if search else repeated_jobs(configs)
         if repeated:
             print(f"herlab: sweep refused, no run started: {sum(len(g) for g in repeated)} of {len(jobs)} jobs "
-                  "repeat another job's run (the same config: one folder, one result); remove the repeated "
+                  "repeat another job's run (the same config in every value: one run); remove the repeated "
                   "values and rerun:", file=sys.stderr)
             for group in repeated:
                 names = ", ".join(f"job {i} ({label(i)})" for i in group)

@@ -14,6 +14,7 @@ from herlab import algo, buffer, env, logger, noise, strategy
 from herlab.config import RESTARTS, Config, ConfigError, require
 
 SEED_LIMIT = 2**32  # numpy's and gymnasium's seeds are 32-bit
+MAX_THREADS_PER_CORE = 8
 
 
 def machine_memory_bytes() -> int:
@@ -31,9 +32,11 @@ def validate(cfg: Config) -> None:
     require(cfg.k >= 0, "k", cfg.k, "an integer >= 0 (relabeled goals per real one)")
     require(cfg.budget.final_test_episodes >= 0, "budget.final_test_episodes", cfg.budget.final_test_episodes,
             "an integer >= 0 (test episodes of the final policy; 0: none)")
-    cores = os.cpu_count() or 1
-    require(cfg.torch_threads is None or 1 <= cfg.torch_threads <= cores, "torch_threads", cfg.torch_threads,
-            f"an integer in [1, {cores}] (the cores of this machine), or null")
+    # More threads than cores only contend, and far more crash torch (1,000,000 segfaulted): a bound with room for
+    # oversubscription
+    most = MAX_THREADS_PER_CORE * (os.cpu_count() or 1)
+    require(cfg.torch_threads is None or 1 <= cfg.torch_threads <= most, "torch_threads", cfg.torch_threads,
+            f"an integer in [1, {most}] ({MAX_THREADS_PER_CORE} per core of this machine), or null")
     require(cfg.n_envs is None or cfg.n_envs >= 1, "n_envs", cfg.n_envs,
             "an integer >= 1, or null for one env per episode of a cycle")
     require(cfg.vector_env in ("sync", "async"), "vector_env", cfg.vector_env, "'sync' or 'async'")

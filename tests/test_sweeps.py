@@ -109,8 +109,7 @@ def test_a_sweep_with_an_invalid_job_is_refused_before_any_run(tmp_path, sweep, 
 @pytest.mark.parametrize("sweep, groups", [
     # jobs alike in every value are named by all of them
     (["seed=0,0"], ["job 0 (budget=tiny seed=0 progress=False), job 1 (budget=tiny seed=0 progress=False)"]),
-    (["seed=0,1", "torch_threads=1,2"], ["job 0 (seed=0 torch_threads=1), job 1 (seed=0 torch_threads=2)",
-                                         "job 2 (seed=1 torch_threads=1), job 3 (seed=1 torch_threads=2)"]),
+    (["seed=0,1,0"], ["job 0 (seed=0), job 2 (seed=0)"]),
     (["k=4,2,4"], ["job 0 (k=4), job 2 (k=4)"]),
 ])
 def test_a_sweep_that_repeats_a_run_is_refused_before_any_run(tmp_path, sweep, groups):
