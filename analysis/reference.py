@@ -14,7 +14,8 @@ what the seed measured and how, and its budget. For example seed 002's Table 1::
         workers: 1
         task: FetchSlide-v1
 
-A row has a ``value`` in [0, 1] or, where the seed gives no number, a ``claim`` (its words). :func:`load_reference`
+A row has a ``value`` in [0, 1], quoted with its budget, or, where the seed gives no number, a ``claim`` (its
+words; ``epochs`` and ``workers`` null where the seed does not say them). :func:`load_reference`
 refuses a file with a bad row before any report is written, naming the file, the row, the key, the value and what is
 allowed.
 """
@@ -45,8 +46,8 @@ class ReferenceRow:
     env: str
     variant: Dict[str, object]
     measure: str
-    epochs: int
-    workers: int
+    epochs: Optional[int] = None  # None: the seed does not say
+    workers: Optional[int] = None
     value: Optional[float] = None
     claim: Optional[str] = None
     seeds: Optional[int] = None  # None: the seed does not say
@@ -108,18 +109,23 @@ def load_reference(path: Path) -> Reference:
             _fail(path, where, "claim", claim, "the seed's words, as text")
         if row.get("measure") not in MEASURES:
             _fail(path, where, "measure", row.get("measure"), f"one of {list(MEASURES)}")
-        for key in ("epochs", "workers"):
-            if not _positive_int(row.get(key)):
-                _fail(path, where, key, row.get(key), "an integer >= 1 (the seed's budget)")
-        if row.get("seeds") is not None and not _positive_int(row["seeds"]):
-            _fail(path, where, "seeds", row["seeds"], "an integer >= 1, or null where the seed does not say")
+        for key in ("epochs", "workers", "seeds"):
+            if row.get(key) is not None and not _positive_int(row[key]):
+                _fail(path, where, key, row[key], "an integer >= 1 (the seed's budget), or null where the seed does "
+                      "not say")
+        if value is not None and (row.get("epochs") is None or row.get("workers") is None):
+            _fail(path, where, "epochs" if row.get("epochs") is None else "workers", None,
+                  "an integer >= 1: a number is quoted with the budget it was measured at")
         parsed.append(ReferenceRow(env=row["env"], variant=dict(row["variant"]), measure=row["measure"],
-                                   epochs=row["epochs"], workers=row["workers"],
+                                   epochs=row.get("epochs"), workers=row.get("workers"),
                                    value=None if value is None else float(value), claim=claim,
                                    seeds=row.get("seeds"), task=row.get("task"), note=row.get("note")))
     return Reference(source=data["source"], rows=parsed, path=path)
 
 
-def budget_fraction(row: ReferenceRow, epochs: int, workers: int) -> float:
-    """The share of the seed's budget a herlab run had, in episodes: (epochs x workers) over the seed's."""
+def budget_fraction(row: ReferenceRow, epochs: int, workers: int) -> Optional[float]:
+    """The share of the seed's budget a herlab run had, in episodes: (epochs x workers) over the seed's, for epochs
+    of the same length; None where the seed does not give its budget."""
+    if row.epochs is None or row.workers is None:
+        return None
     return (epochs * workers) / (row.epochs * row.workers)

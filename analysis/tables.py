@@ -324,9 +324,12 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         return f"{r.seed_value:.3f}" if not _missing(r.seed_value) else f"“{r.seed_claim}”"
 
     def budget(epochs, workers, seeds=None):
-        if _missing(epochs):
+        if _missing(epochs) and _missing(workers):
             return "—"
-        text = f"{int(epochs)} epochs × {int(workers)} worker{'s' if int(workers) > 1 else ''}"
+        parts = ["epochs not given" if _missing(epochs) else f"{int(epochs)} epochs"]
+        if not _missing(workers):
+            parts.append(f"{int(workers)} worker{'s' if int(workers) > 1 else ''}")
+        text = " × ".join(parts)
         return text + ("" if seeds is None or _missing(seeds) else f", {int(seeds)} seeds")
 
     return pd.DataFrame({

@@ -47,6 +47,8 @@ def test_table_1_holds_its_five_cells_with_their_conditions():
      "row 1: measure='best' is not allowed: one of ['last', 'highest', 'average', 'final_test']"),
     ("  - {env: fetch_slide, variant: {buffer: her}, value: 0.3, measure: last, epochs: 0, workers: 1}\n",
      "row 1: epochs=0 is not allowed"),
+    ("  - {env: fetch_slide, variant: {buffer: her}, value: 0.3, measure: last, workers: 1}\n",
+     "row 1: epochs=None is not allowed: an integer >= 1: a number is quoted with the budget"),
     ("  - {env: fetch_slide, variant: her, value: 0.3, measure: last, epochs: 2, workers: 1}\n",
      "row 1: variant='her' is not allowed"),
     ("  - {env: fetch_slide, variant: {buffer: her}, value: 0.3, measure: last, epochs: 2, workers: 1, "
