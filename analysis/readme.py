@@ -20,7 +20,7 @@ VS_PREFIX = "final_vs_"  # the figure and tables of --vs KEY: see vs_stem
 FILE_NOTES = {
     "runs.csv": "every run × evaluation with its config, variant, status and folder",
     "results.csv": "per env × variant: seeds, final success (mean ± std, IQM with CI), steps to 50/75/95%",
-    "results.md": "the results table (Markdown)",
+    "results.md": "the results table (Markdown, display names)",
     "results.tex": "the results table (LaTeX, booktabs)",
     "final_success.md": "final success only, a row per variant and a column per env (display names)",
     "final_success.tex": "the same (LaTeX, booktabs)",
@@ -37,17 +37,16 @@ FILE_NOTES = {
 }
 
 
-def display_table(shown, labels: Mapping[str, str] = ()) -> str:
-    """A results table (tables.display_results) for the README: env and variant columns in display names
-    (results.md keeps the raw ones)."""
+def display_named(shown, labels: Mapping[str, str] = ()):
+    """A results table (tables.display_results) with its env and variant columns in the display names the figures
+    and final_success.md use ("HER", "FetchPush"); results.csv keeps the raw ones."""
     from analysis import figures
-    from analysis.tables import to_markdown
 
     shown = shown.copy()
     shown["env"] = [e if e == "all envs" else figures.env_display(str(e), labels) for e in shown.env]
     variants = figures.display_names(list(dict.fromkeys(shown.variant)), labels)
     shown["variant"] = [variants[v] for v in shown.variant]
-    return to_markdown(shown)
+    return shown
 
 
 def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth: int,
@@ -143,7 +142,7 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
             lines += ["### Final success per variant and env ([final_success.md](final_success.md))", "",
                       final_markdown, ""]
         if results_markdown:
-            lines += ["### Results per env ([results.md](results.md), with display names)", "", results_markdown, ""]
+            lines += ["### Results per env ([results.md](results.md))", "", results_markdown, ""]
         for key, markdown in dict(against).items():
             lines += [f"### Final success against {key} ({vs_stem(key)}.md)", "", markdown, ""]
         if aggregate is not None and aggregate.metrics_markdown:

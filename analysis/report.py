@@ -140,7 +140,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
 
     from analysis import figures
     from analysis.aggregate import DEFAULT_REPS, write_aggregates
-    from analysis.readme import command_text, display_table, readme_text
+    from analysis.readme import command_text, display_named, readme_text
     from analysis.tables import variant_order
 
     reps = DEFAULT_REPS if reps is None else reps
@@ -153,7 +153,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
     written.append(out / "runs.csv")
 
     included = table[table.status == "completed"]
-    results = improvement = aggregate = final_markdown = reference_markdown = None
+    results = shown = improvement = aggregate = final_markdown = reference_markdown = None
     order: List[str] = []
     against: Dict[str, str] = {}  # --vs key -> its table in Markdown
     curve_caption = ""
@@ -166,7 +166,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
         curve_caption = figures.learning_curve_caption(env_curves, band, smooth)
         results = results_table(included, final)
         results.to_csv(out / "results.csv", index=False)
-        shown = display_results(results, final)
+        shown = display_named(display_results(results, final), names)
         (out / "results.md").write_text(to_markdown(shown))
         (out / "results.tex").write_text(to_latex(shown))
         written += [out / "results.csv", out / "results.md", out / "results.tex"]
@@ -201,7 +201,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
     summary = out / "summary.md"
     command = command_text(inputs, x, band, final, smooth, labels_path, reps, DEFAULT_REPS, vs,
                            reference.path if reference is not None else None)
-    summary.write_text(summary_text(run_set, command, x, band, final, results, written + [summary]))
+    summary.write_text(summary_text(run_set, command, x, band, final, results, shown, written + [summary]))
     written.append(summary)
 
     readme = out / "README.md"
@@ -212,7 +212,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
         out, command, run_set,
         variant_keys(run_set.included or run_set.runs), {e: figures.env_display(e, names) for e in envs},
         figures.display_names(order, names), seeds, final_description(final), curve_caption, aggregate,
-        display_table(display_results(results, final), names) if results is not None else None,
+        to_markdown(shown) if shown is not None else None,
         written + [readme], against=against, against_caption=figures.final_against_subtitle(band),
         final_markdown=final_markdown, reference_markdown=reference_markdown,
         reference_source=reference.source if reference is not None else None))
@@ -235,7 +235,7 @@ def final_description(final: Final) -> str:
     return f"the mean of the last {final.last} evaluations of each run (all of them where a run has fewer)"
 
 
-def summary_text(run_set, command, x, band, final, results, written) -> str:
+def summary_text(run_set, command, x, band, final, results, shown, written) -> str:
     """summary.md: the command, what was counted and how, warnings, every run left out or dropped with why, the
     results table and the files written."""
     keys = variant_keys(run_set.included or run_set.runs)
@@ -267,8 +267,8 @@ def summary_text(run_set, command, x, band, final, results, written) -> str:
     if run_set.aliases:
         lines += ["", "## Folders reached more than once, read once", ""]
         lines += [f"- {alias} is {real}" for alias, real in run_set.aliases]
-    if results is not None:
-        lines += ["", "## Results", "", to_markdown(display_results(results, final))]
+    if shown is not None:
+        lines += ["", "## Results", "", to_markdown(shown)]
     lines += ["", "## Files", ""] + [f"- {p.name}" for p in written]
     return "\n".join(lines) + "\n"
 

@@ -175,7 +175,7 @@ def final_against_display(frame: pd.DataFrame, key_name: str, series_names, env_
     out = {key_name: [f"{v:g}" for v in values]}
     for env, series in columns:
         header = series_names[series] if len(envs) == 1 else f"{env_names[env]}: {series_names[series]}"
-        out[f"{header} (final success, mean ± std)"] = [cells.get((env, series, v), "—") for v in values]
+        out[f"{header} (final success, mean ± sample std)"] = [cells.get((env, series, v), "—") for v in values]
     return pd.DataFrame(out)
 
 
@@ -245,7 +245,8 @@ def _missing(value) -> bool:
 
 
 def _mean_std(mean, std, n) -> str:
-    """mean ± std; with one seed (no spread measured) "0.700 (n = 1)"; "—" without a score."""
+    """mean ± std, the sample std (n - 1) over seeds; with one seed (no spread measured) "0.700 (n = 1)"; "—"
+    without a score."""
     if _missing(mean):
         return "—"
     return f"{mean:.3f} (n = {n})" if _missing(std) else f"{mean:.3f} ± {std:.3f}"
@@ -278,7 +279,7 @@ def display_results(results: pd.DataFrame, final: Final = Final()) -> pd.DataFra
         "env": results.env,
         "variant": results.variant,
         "seeds": seeds.astype(str),
-        f"final success ({window}), mean ± std": [_mean_std(m, s, n) for m, s, n in
+        f"final success ({window}), mean ± sample std": [_mean_std(m, s, n) for m, s, n in
                                                    zip(results["mean"], results["std"], seeds)],
         "IQM [95% CI]": [_iqm_ci(q, lo, hi, n) for q, lo, hi, n in
                          zip(results.iqm, results.iqm_low, results.iqm_high, seeds)],
@@ -338,7 +339,7 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         "measure": [Final(m).label() for m in frame.measure],
         "seed's value": [seed_cell(r) for r in frame.itertuples()],
         "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
-        "herlab, mean ± std": [_mean_std(m, s, n) for m, s, n in zip(frame["mean"], frame["std"], frame.seeds)],
+        "herlab, mean ± sample std": [_mean_std(m, s, n) for m, s, n in zip(frame["mean"], frame["std"], frame.seeds)],
         "herlab's budget": [budget(r.epochs, r.workers) for r in frame.itertuples()],
         "of the seed's budget": ["—" if _missing(f) else f"{f:.0%}" for f in frame.fraction],
     })
@@ -353,7 +354,7 @@ def final_success_display(results: pd.DataFrame, env_names, variant_names) -> pd
     envs = sorted(set(per_env.env), key=str)
     variants = list(dict.fromkeys(per_env.variant))
     cells = {(r.env, r.variant): _mean_std(r.mean, r.std, r.seeds) for r in per_env.itertuples()}
-    out = {"final success, mean ± std": [variant_names[v] for v in variants]}
+    out = {"final success, mean ± sample std": [variant_names[v] for v in variants]}
     for env in envs:
         rows = per_env[per_env.env == env]
         steps = _span(rows.final_env_steps_min.min(), rows.final_env_steps_max.max(), _count)

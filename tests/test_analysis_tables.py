@@ -127,7 +127,7 @@ def test_variants_sort_numerically(tmp_path):
     code, results, markdown, summary = report(tmp_path)
     assert results.variant.tolist() == ["k=2", "k=4", "k=16"]
     rows = [line.split(" | ")[1] for line in markdown.splitlines()[2:]]
-    assert rows == ["k=2", "k=4", "k=16"]
+    assert rows == ["k = 2", "k = 4", "k = 16"]  # results.md names variants as the figures do
     table = long_table(load_runs([tmp_path]))
     assert variant_order(table) == ["k=2", "k=4", "k=16"]
     assert variant_order(table[table.variant != "k=4"]) == ["k=2", "k=16"]
@@ -171,7 +171,7 @@ def test_final_success_is_the_last_tenth_of_the_evals_by_default(tmp_path):
     make_run(tmp_path, "a", success, seed=0)
     code, results, markdown, summary = report(tmp_path)
     assert results["mean"].iloc[0] == pytest.approx(0.9)
-    assert "final success (last 10% of evals), mean ± std" in markdown
+    assert "final success (last 10% of evals), mean ± sample std" in markdown
     assert "last 2 of 20 evals" in markdown
     assert "last 10% of each run's evaluations" in summary
     assert final_window(19) == 1 and final_window(20) == 2 and final_window(5) == 1  # at least one
@@ -183,9 +183,9 @@ def test_last_n_says_what_was_used_and_budgets_that_differ_are_shown_and_warned(
         make_run(tmp_path, f"her-{seed}", [0.1, 0.2, 0.3, 0.4, 0.5, 0.6], buffer="her", seed=seed)
         make_run(tmp_path, f"hgr-{seed}", [0.1, 0.2, 0.3, 0.4], buffer="hgr", seed=seed)
     code, results, markdown, summary = report(tmp_path, "--last", 10)
-    assert "final success (last 10 evals), mean ± std" in markdown
-    her = next(line for line in markdown.splitlines() if "buffer=her" in line)
-    hgr = next(line for line in markdown.splitlines() if "buffer=hgr" in line)
+    assert "final success (last 10 evals), mean ± sample std" in markdown
+    her = next(line for line in markdown.splitlines() if "| HER |" in line)
+    hgr = next(line for line in markdown.splitlines() if "| HGR |" in line)
     assert "last 6 of 6 evals" in her and "| 6,000 |" in her
     assert "last 4 of 4 evals" in hgr and "| 4,000 |" in hgr
     assert results.set_index("variant").loc["buffer=her", "mean"] == pytest.approx(0.35)
@@ -322,8 +322,8 @@ def test_final_against_a_numeric_key_by_hand(tmp_path):
         assert values.min() - 1e-12 <= row.ci_low <= row.mean <= row.ci_high <= values.max() + 1e-12
     shown = final_against_display(frame, "k", {"buffer=her": "HER", "buffer=uniform": "plain"}, {"fetch_push": "Push"})
     assert shown.k.tolist() == ["1", "4", "16"]
-    assert shown["HER (final success, mean ± std)"].tolist() == ["0.300 ± 0.141", "0.700 ± 0.141", "0.950 ± 0.071"]
-    assert shown["plain (final success, mean ± std)"].tolist() == ["0.050 ± 0.071", "0.100 ± 0.000", "—"]
+    assert shown["HER (final success, mean ± sample std)"].tolist() == ["0.300 ± 0.141", "0.700 ± 0.141", "0.950 ± 0.071"]
+    assert shown["plain (final success, mean ± sample std)"].tolist() == ["0.050 ± 0.071", "0.100 ± 0.000", "—"]
 
 
 def test_final_against_the_only_varying_key_names_the_runs_algorithm(tmp_path):
@@ -373,7 +373,7 @@ def test_final_success_table_by_hand(tmp_path):
     code, *_ = report(tmp_path / "sweep", "--last", "1", "--bootstrap-reps", "200", out=tmp_path / "r")
     assert code == 0
     lines = (tmp_path / "r" / "final_success.md").read_text().splitlines()
-    assert lines[0] == "| final success, mean ± std | FetchPush at 4,000 env steps | FetchReach at 1,000 env steps |"
+    assert lines[0] == "| final success, mean ± sample std | FetchPush at 4,000 env steps | FetchReach at 1,000 env steps |"
     assert lines[2:] == ["| HER | 0.700 ± 0.141 | 0.950 ± 0.071 |", "| no HER (uniform replay) | 0.050 ± 0.071 | — |"]
     tex = (tmp_path / "r" / "final_success.tex").read_text()
     assert tex.startswith(r"\begin{tabular}{lrr}") and r"HER & 0.700 $\pm$ 0.141 & 0.950 $\pm$ 0.071 \\" in tex
@@ -390,11 +390,11 @@ def test_highest_and_average_over_training_have_known_answers(tmp_path):
     make_run(tmp_path, "her-1", [0.0, 0.3, 0.6, 0.3], seed=1)
     code, results, markdown, summary = report(tmp_path, "--measure", "highest")
     assert code == 0 and results["mean"].iloc[0] == pytest.approx((0.9 + 0.6) / 2)
-    assert "final success (highest over training), mean ± std" in markdown and "all 4 evals" in markdown
+    assert "final success (highest over training), mean ± sample std" in markdown and "all 4 evals" in markdown
     assert "the highest test success over each run's evaluations" in summary and "--measure highest" in summary
     code, results, markdown, _ = report(tmp_path, "--measure", "average", out=tmp_path / "average")
     assert results["mean"].iloc[0] == pytest.approx((0.5 + 0.3) / 2)
-    assert "final success (average over training), mean ± std" in markdown
+    assert "final success (average over training), mean ± sample std" in markdown
     code, results, _, _ = report(tmp_path, out=tmp_path / "last")  # the default is unchanged: the last evaluation
     assert results["mean"].iloc[0] == pytest.approx((0.5 + 0.3) / 2) and Final().measure == "last"
     assert Final("highest").score([0.1, 0.7, 0.2]) == 0.7 and Final("average").score([0.1, 0.7, 0.1]) == 0.3
