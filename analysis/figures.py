@@ -28,6 +28,9 @@ X_LABELS = {"env_steps": "environment steps (all workers)", "epoch": "epoch"}
 BAND_LABELS = {"iqr": "median, 25–75% band", "ci": "mean, 95% bootstrap CI"}
 CENTRE_NAMES = {"iqr": "median", "ci": "mean"}
 BAND_NAMES = {"iqr": "25–75% of runs", "ci": "95% bootstrap CI of the mean"}
+SEED_MARKS = ("dotted line: the seed's budget; star: the seed's number there, by its own measure (a budget far "
+              "beyond herlab's is named in the corner, its star on the right edge)")
+BEYOND = 1.5  # a seed's budget more than this many times the x axis is named, not drawn to scale
 FEW_SEEDS = 3  # up to this many seeds a band says little: the runs themselves are drawn
 DPI = 150
 
@@ -343,12 +346,14 @@ def env_panels(n_envs: int, legend_labels: Sequence[str], ylabel: str):
 
 def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth: int = 1,
                          labels: Mapping[str, str] = (), order: Optional[Sequence[str]] = None,
-                         styles: Optional[Dict[str, dict]] = None) -> List[Path]:
+                         styles: Optional[Dict[str, dict]] = None, marks: Sequence[dict] = ()) -> List[Path]:
     """Test success per env (a panel each) and variant (a line each): the median (``band="iqr"``) or mean
     (``"ci"``) over seeds; for a variant with at most FEW_SEEDS seeds its runs as thin lines, else a band (25–75%
     of runs, or the 95% bootstrap CI of the mean). ``smooth`` > 1: each run's moving average over that many
-    evaluations first. The title says which statistic is drawn; the legend gives each variant's number of seeds.
-    Writes ``out_stem``.png and .pdf; returns their paths."""
+    evaluations first. ``marks`` (analysis.tables.reference_marks): the seed's budget as a dotted line on its env's
+    panel, and its number there as a star in the colour of each variant it is of. The title says which statistic
+    is drawn; the legend gives each variant's number of seeds. Writes ``out_stem``.png and .pdf; returns their
+    paths."""
     envs = sorted({env for env, _ in curves}, key=natural_sort_key)
     order = list(order) if order is not None else variant_order([v for _, v in curves])
     styles = styles or variant_styles(order)
@@ -357,7 +362,7 @@ def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth
     seeds = {v: [curves[(e, v)]["success"].shape[0] for e in envs if (e, v) in curves] for v in present}
     fig, panels, legend = env_panels(len(envs), [f"{names[v]} ({seeds_text(seeds[v])})" for v in present],
                                      "test success rate")
-    drew_runs = drew_band = False
+    drew_runs = drew_band = drew_marks = False
     for env, ax in zip(envs, panels):
         centres = {}
         for position, variant in enumerate(present):
@@ -378,17 +383,44 @@ def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth
             ax.plot(xs, centre, lw=2, color=style["color"], linestyle=style["linestyle"], marker=style["marker"],
                     markersize=5, markevery=_markevery(len(xs), position, len(present)))
             centres[variant] = (xs, centre)
+        drew_marks = _draw_marks(ax, [m for m in marks if m["env"] == env], styles, x) or drew_marks
         ax.set_title(env_display(env, labels))
         _note_coinciding(ax, coinciding(centres), names)
         format_x_axis(ax, x)
     legend.draw(fig, [_handle(styles[v]) for v in present])
     _title(fig, *learning_curve_title(band, smooth, drew_runs, drew_band,
-                                      all(max(n) == 1 for n in seeds.values())))
+                                      all(max(n) == 1 for n in seeds.values()), drew_marks))
     return save(fig, out_stem)
 
 
+def _draw_marks(ax, marks: Sequence[dict], styles: Mapping[str, dict], x: str) -> bool:
+    """The seed's budgets on one panel (a dotted line each) and its numbers there (a star per variant); whether
+    any. A budget far beyond herlab's runs (more than BEYOND times the axis) would squash the curves: it is named
+    in the panel's corner instead, and its stars sit on the panel's right edge."""
+    right = ax.get_xlim()[1]
+    beyond = sorted({m["x"] for m in marks if m["x"] > BEYOND * right})
+    for seed_x in sorted({m["x"] for m in marks} - set(beyond)):
+        ax.axvline(seed_x, color="0.35", linestyle=":", lw=1.2, zorder=1)
+    if beyond:
+        ax.text(0.98, 0.03, "seed's budget → " + ", ".join(
+                    f"{format_steps(b)} env steps" if x == "env_steps" else f"{b + 1:g} epochs" for b in beyond),
+                transform=ax.transAxes, ha="right", va="bottom", fontsize=8, color="0.25")
+    for mark in marks:
+        if mark["value"] is None:
+            continue
+        at_edge = mark["x"] in beyond
+        for variant in mark["variants"]:
+            if variant in styles:
+                ax.plot([right if at_edge else mark["x"]], [mark["value"]], linestyle="none", marker="*",
+                        markersize=13, color=styles[variant]["color"], markeredgecolor="black",
+                        markeredgewidth=0.8, zorder=5, clip_on=not at_edge)
+    if beyond:
+        ax.set_xlim(right=right)
+    return bool(marks)
+
+
 def learning_curve_title(band: str, smooth: int, drew_runs: bool, drew_band: bool,
-                         all_single: bool = False) -> Tuple[str, str]:
+                         all_single: bool = False, drew_marks: bool = False) -> Tuple[str, str]:
     """What the learning-curve figure draws: its title and subtitle (also the report's caption)."""
     if all_single:
         parts = ["thick line: each variant's only run (1 seed)"]
@@ -400,6 +432,8 @@ def learning_curve_title(band: str, smooth: int, drew_runs: bool, drew_band: boo
         parts.append(f"band: {BAND_NAMES[band]} (variants with > {FEW_SEEDS} seeds)")
     if smooth > 1:
         parts.append(f"each run smoothed: moving average over {smooth} evaluations")
+    if drew_marks:
+        parts.append(SEED_MARKS)
     return "Test success rate", "; ".join(parts)
 
 
@@ -633,9 +667,11 @@ def final_against_subtitle(band: str) -> str:
     return f"line: {CENTRE_NAMES[band]} over seeds; band: {BAND_NAMES[band]}; dots: each run"
 
 
-def learning_curve_caption(curves: dict, band: str, smooth: int = 1) -> str:
+def learning_curve_caption(curves: dict, band: str, smooth: int = 1, marks: Sequence[dict] = ()) -> str:
     """The README's one line under learning_curves.png: what is drawn, from the same rule as the figure."""
     counts = [np.asarray(c["success"]).shape[0] for c in curves.values()]
+    envs = {env for env, _ in curves}
     _, text = learning_curve_title(band, smooth, any(1 < n <= FEW_SEEDS for n in counts),
-                                   any(n > FEW_SEEDS for n in counts), max(counts) == 1)
+                                   any(n > FEW_SEEDS for n in counts), max(counts) == 1,
+                                   any(m["env"] in envs for m in marks))
     return f"Test success rate per env (panel) and variant (colour): {text}; n in the legend: seeds per variant."

@@ -14,8 +14,9 @@ what the seed measured and how, and its budget. For example seed 002's Table 1::
         workers: 1
         task: FetchSlide-v1
 
-A row has a ``value`` in [0, 1], quoted with its budget, or, where the seed gives no number, a ``claim`` (its
-words; ``epochs`` and ``workers`` null where the seed does not say them). :func:`load_reference`
+A row has a ``value`` in [0, 1], quoted with its budget, or, where the seed gives no number, a ``claim``: its
+words (shown in quotes), or with ``paraphrase: true`` herlab's reading of a figure or of a paper the seed cites
+(shown as such); ``epochs`` and ``workers`` null where the seed does not say them. :func:`load_reference`
 refuses a file with a bad row before any report is written, naming the file, the row, the key, the value and what is
 allowed.
 """
@@ -32,7 +33,8 @@ import yaml
 # last, the test success of the last evaluation(s); highest and average, over all of training's evaluations (the
 # HER paper's Figure 6); final_test, the final policy over a number of test episodes (seed 002's Table 1).
 MEASURES = ("last", "highest", "average", "final_test")
-ROW_KEYS = {"env", "variant", "value", "claim", "measure", "epochs", "workers", "seeds", "task", "note"}
+ROW_KEYS = {"env", "variant", "value", "claim", "paraphrase", "measure", "epochs", "workers", "seeds", "task",
+            "note"}
 
 
 class ReferenceError(ValueError):
@@ -50,6 +52,7 @@ class ReferenceRow:
     workers: Optional[int] = None
     value: Optional[float] = None
     claim: Optional[str] = None
+    paraphrase: bool = False  # the claim is herlab's reading (of a figure, of a cited paper), not the seed's words
     seeds: Optional[int] = None  # None: the seed does not say
     task: Optional[str] = None  # the task as the seed ran it (e.g. FetchSlide-v1), where it differs from herlab's
     note: Optional[str] = None
@@ -107,6 +110,8 @@ def load_reference(path: Path) -> Reference:
             _fail(path, where, "value", value, "a success rate in [0, 1] (31.5% is 0.315)")
         if claim is not None and (not isinstance(claim, str) or not claim.strip()):
             _fail(path, where, "claim", claim, "the seed's words, as text")
+        if not isinstance(row.get("paraphrase", False), bool) or (row.get("paraphrase") and claim is None):
+            _fail(path, where, "paraphrase", row.get("paraphrase"), "true or false, and only beside a `claim`")
         if row.get("measure") not in MEASURES:
             _fail(path, where, "measure", row.get("measure"), f"one of {list(MEASURES)}")
         for key in ("epochs", "workers", "seeds"):
@@ -119,6 +124,7 @@ def load_reference(path: Path) -> Reference:
         parsed.append(ReferenceRow(env=row["env"], variant=dict(row["variant"]), measure=row["measure"],
                                    epochs=row.get("epochs"), workers=row.get("workers"),
                                    value=None if value is None else float(value), claim=claim,
+                                   paraphrase=bool(row.get("paraphrase", False)),
                                    seeds=row.get("seeds"), task=row.get("task"), note=row.get("note")))
     return Reference(source=data["source"], rows=parsed, path=path)
 

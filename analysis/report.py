@@ -161,9 +161,16 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
         order = variant_order(included)
         styles = figures.variant_styles(order)
         env_curves = curves(included, x)
+        marks: List[dict] = []
+        if reference is not None:
+            from analysis.tables import reference_marks, reference_table
+
+            configs = {str(run.folder): run.config for run in run_set.included}
+            reference_frame = reference_table(included, configs, reference)
+            marks = reference_marks(included, configs, reference, reference_frame, x)
         written += plot_learning_curves(env_curves, out / "learning_curves", x, band, smooth=smooth, labels=names,
-                                        order=order, styles=styles)
-        curve_caption = figures.learning_curve_caption(env_curves, band, smooth)
+                                        order=order, styles=styles, marks=marks)
+        curve_caption = figures.learning_curve_caption(env_curves, band, smooth, marks)
         results = results_table(included, final)
         results.to_csv(out / "results.csv", index=False)
         shown = display_named(display_results(results, final), names)
@@ -188,14 +195,12 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
             files, against[key] = write_final_against(included, key, out, band, final, names)
             written += files
         if reference is not None:
-            from analysis.tables import reference_display, reference_table
+            from analysis.tables import reference_display
 
-            configs = {str(run.folder): run.config for run in run_set.included}
-            frame = reference_table(included, configs, reference)
-            frame.to_csv(out / "reference.csv", index=False)
+            reference_frame.to_csv(out / "reference.csv", index=False)
             reference_markdown = to_markdown(reference_display(
-                frame, {e: figures.env_display(str(e), names) for e in set(frame.env)},
-                figures.display_names(list(frame.variant), names)))
+                reference_frame, {e: figures.env_display(str(e), names) for e in set(reference_frame.env)},
+                figures.display_names(list(reference_frame.variant), names)))
             (out / "reference.md").write_text(reference_markdown)
             written += [out / "reference.csv", out / "reference.md"]
     summary = out / "summary.md"

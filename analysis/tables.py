@@ -295,34 +295,68 @@ def display_results(results: pd.DataFrame, final: Final = Final()) -> pd.DataFra
 def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) -> pd.DataFrame:
     """herlab beside a seed's own numbers: one row per row of ``reference`` (:mod:`analysis.reference`), herlab's
     runs of that env and variant scored by the seed's own measure. ``configs``: each run folder's flat config.
-    Columns: env, variant (the reference's, as key=value), seed_value, seed_claim, measure, seed_epochs,
-    seed_workers, seed_seeds, seeds (herlab's), mean, std, epochs, workers (herlab's, the most any run had) and
-    fraction (herlab's episodes over the seed's: epochs x workers)."""
+    Columns: env, variant (the reference's, as key=value), seed_value, seed_claim, seed_paraphrase, measure,
+    seed_epochs, seed_workers, seed_seeds, runs (herlab's of the cell), seeds (those with a score by the measure),
+    mean, std, epochs, workers, env_steps (herlab's, the
+    most any run had) and fraction (herlab's episodes over the seed's: epochs x workers)."""
     from analysis.reference import budget_fraction
 
     rows = []
-    folders = list(dict.fromkeys(table.folder))
     for ref in reference.rows:
-        chosen = [f for f in folders if str(configs[f].get("env")) == ref.env and ref.matches(configs[f])]
-        runs = table[table.folder.isin(chosen)]
+        runs = reference_runs(table, configs, ref)
+        chosen = list(dict.fromkeys(runs.folder))
         finals = run_finals(runs, Final(ref.measure)) if not runs.empty else None
         summary = summarize_scores(finals.final if finals is not None else [])
         epochs = int(finals.final_epoch.max()) + 1 if finals is not None else None
         workers = max(int(configs[f].get("budget.workers") or 1) for f in chosen) if chosen else None
         rows.append({"env": ref.env, "variant": ", ".join(f"{k}={v}" for k, v in ref.variant.items()),
-                     "seed_value": ref.value, "seed_claim": ref.claim, "measure": ref.measure,
+                     "seed_value": ref.value, "seed_claim": ref.claim, "seed_paraphrase": ref.paraphrase,
+                     "measure": ref.measure,
                      "seed_epochs": ref.epochs, "seed_workers": ref.workers, "seed_seeds": ref.seeds,
-                     "seeds": summary["n"], "mean": summary["mean"], "std": summary["std"], "epochs": epochs,
-                     "workers": workers,
+                     "runs": len(chosen), "seeds": summary["n"], "mean": summary["mean"], "std": summary["std"], "epochs": epochs,
+                     "workers": workers, "env_steps": float(runs.env_steps.max()) if chosen else None,
                      "fraction": budget_fraction(ref, epochs, workers) if epochs is not None else None})
     return pd.DataFrame(rows)
+
+
+def reference_runs(table: pd.DataFrame, configs: Dict[str, dict], ref) -> pd.DataFrame:
+    """The rows of ``table`` whose run is of the reference row ``ref``'s env and variant."""
+    folders = [f for f in dict.fromkeys(table.folder)
+               if str(configs[f].get("env")) == ref.env and ref.matches(configs[f])]
+    return table[table.folder.isin(folders)]
+
+
+def reference_marks(table: pd.DataFrame, configs: Dict[str, dict], reference, frame: pd.DataFrame,
+                    x: str) -> List[dict]:
+    """Where the learning-curve figure marks the seed: for each row of ``reference`` whose budget is known and
+    that herlab ran (``frame``: :func:`reference_table` of the same rows), its env, the report variants of its
+    runs, ``x``: the seed's budget on the figure's x axis (herlab's epochs and env steps scaled by the share of
+    the seed's budget herlab ran, so epochs of the same length) and ``value``: the seed's number, or None for a
+    claim."""
+    marks = []
+    for ref, row in zip(reference.rows, frame.itertuples()):
+        if _missing(row.fraction):
+            continue
+        seed_x = row.env_steps / row.fraction if x == "env_steps" else row.epochs / row.fraction - 1
+        marks.append({"env": ref.env, "variants": list(dict.fromkeys(reference_runs(table, configs, ref).variant)),
+                      "x": float(seed_x), "value": ref.value})
+    return marks
 
 
 def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:
     """:func:`reference_table` as strings: the seed's value (or claim) and budget beside herlab's, with the share
     of the seed's budget herlab ran."""
     def seed_cell(r):
-        return f"{r.seed_value:.3f}" if not _missing(r.seed_value) else f"“{r.seed_claim}”"
+        if not _missing(r.seed_value):
+            return f"{r.seed_value:.3f}"
+        return f"(reading) {r.seed_claim}" if r.seed_paraphrase else f"“{r.seed_claim}”"
+
+    def herlab_cell(r):
+        if r.runs == 0:
+            return "— (not run)"
+        if r.seeds == 0:
+            return f"— (none of its {r.runs} runs has this measure)"
+        return _mean_std(r.mean, r.std, r.seeds)
 
     def budget(epochs, workers, seeds=None):
         if _missing(epochs) and _missing(workers):
@@ -339,7 +373,7 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         "measure": [Final(m).label() for m in frame.measure],
         "seed's value": [seed_cell(r) for r in frame.itertuples()],
         "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
-        "herlab, mean ± sample std": [_mean_std(m, s, n) for m, s, n in zip(frame["mean"], frame["std"], frame.seeds)],
+        "herlab, mean ± sample std": [herlab_cell(r) for r in frame.itertuples()],
         "herlab's budget": [budget(r.epochs, r.workers) for r in frame.itertuples()],
         "of the seed's budget": ["—" if _missing(f) else f"{f:.0%}" for f in frame.fraction],
     })

@@ -102,6 +102,7 @@ def test_a_report_puts_herlab_beside_the_seed_by_the_seeds_measure(tmp_path):
     assert "| 0.315 |" in markdown and "“PER helps”" in markdown and "| 2% |" in markdown
     readme = (out / "README.md").read_text()
     assert "herlab beside seed 002, Table 1" in readme and f"--reference {reference}" in readme
+    assert "dotted line: the seed's budget" in readme  # the figure marks it, and its caption says so
 
 
 def test_a_bad_reference_file_stops_the_report_before_anything_is_written(tmp_path, capsys):
@@ -115,3 +116,85 @@ def test_a_bad_reference_file_stops_the_report_before_anything_is_written(tmp_pa
         analysis_main([str(tmp_path / "sweep"), "--reference", str(bad)])
     assert err.value.code == 2 and "row 0: value=42 is not allowed" in capsys.readouterr().err
     assert not (tmp_path / "sweep" / "report").exists()
+
+
+def test_a_paraphrase_is_shown_as_a_reading_and_only_beside_a_claim(tmp_path):
+    path = write(tmp_path, "source: a paper a seed cites\nrows:\n" + GOOD_ROW +
+                 "  - {env: fetch_slide, variant: {buffer: per}, claim: k = 4 best, paraphrase: true, measure: last}\n")
+    assert [r.paraphrase for r in load_reference(path).rows] == [False, True]
+    bad = write(tmp_path, "source: a seed\nrows:\n  - {env: fetch_slide, variant: {buffer: her}, value: 0.3, "
+                          "paraphrase: true, measure: last, epochs: 2, workers: 1}\n")
+    with pytest.raises(ReferenceError, match="row 0: paraphrase=True is not allowed: true or false, and only beside"):
+        load_reference(bad)
+
+
+def reference_report_inputs(tmp_path):
+    """Two HER runs of 4 epochs x 1000 env steps (no final test) and a PER run; a reference with a number at 16
+    epochs x 1 worker, a paraphrased claim at 8 epochs, and a claim without a budget."""
+    from analysis.runs import load_runs, long_table
+    from test_analysis import make_run
+
+    sweep = tmp_path / "sweep"
+    for seed in (0, 1):
+        make_run(sweep, f"her-{seed}", [0.1, 0.2, 0.3, 0.4], buffer="her", seed=seed, env="fetch_slide")
+    make_run(sweep, "per-0", [0.0, 0.2, 0.6, 0.1], buffer="per", env="fetch_slide")
+    reference = load_reference(write(tmp_path, "source: a seed\nrows:\n"
+                                     "  - {env: fetch_slide, variant: {buffer: her}, value: 0.315, "
+                                     "measure: final_test, epochs: 16, workers: 1}\n"
+                                     "  - {env: fetch_slide, variant: {buffer: per}, claim: PER helps, "
+                                     "paraphrase: true, measure: highest, epochs: 8, workers: 1}\n"
+                                     "  - {env: fetch_slide, variant: {buffer: uniform}, claim: fails, "
+                                     "measure: last}\n"))
+    run_set = load_runs([sweep])
+    table = long_table(run_set)
+    return table, {str(r.folder): r.config for r in run_set.included}, reference
+
+
+def test_the_seeds_budget_is_placed_on_the_figures_axis_from_herlabs_share_of_it(tmp_path):
+    """4 of the seed's 16 epochs: its budget lies at 4 x herlab's 4000 env steps (epoch 15 on the epoch axis);
+    a claim is marked by its budget alone; a row without a budget, or that herlab did not run, is not marked."""
+    from analysis.tables import reference_marks, reference_table
+
+    table, configs, reference = reference_report_inputs(tmp_path)
+    frame = reference_table(table, configs, reference)
+    marks = reference_marks(table, configs, reference, frame, "env_steps")
+    assert [(m["x"], m["value"]) for m in marks] == [(16000.0, 0.315), (8000.0, None)]
+    assert marks[0]["variants"] == list(dict.fromkeys(table[table.folder.str.contains("her-")].variant))
+    assert [m["x"] for m in reference_marks(table, configs, reference, frame, "epoch")] == [15.0, 7.0]
+
+
+def test_the_reference_table_says_why_a_cell_has_no_herlab_number(tmp_path):
+    from analysis.tables import reference_display, reference_table
+
+    table, configs, reference = reference_report_inputs(tmp_path)
+    shown = reference_display(reference_table(table, configs, reference), {}, {})
+    assert list(shown["herlab, mean ± sample std"]) == ["— (none of its 2 runs has this measure)", "0.600 (n = 1)",
+                                                        "— (not run)"]
+    assert list(shown["seed's value"]) == ["0.315", "(reading) PER helps", "“fails”"]
+    assert list(shown["of the seed's budget"]) == ["25%", "50%", "—"]
+
+
+def test_a_budget_far_beyond_the_axis_is_named_and_its_star_sits_on_the_right_edge(tmp_path):
+    """The seed's 16 epochs are 4 times herlab's axis: drawn to scale they would squash the curves, so the panel
+    keeps herlab's range, names the budget in its corner and puts the seed's star on the right edge; a budget
+    within BEYOND of the axis is a dotted line at its place."""
+    import matplotlib.pyplot as plt
+
+    from analysis.figures import _draw_marks
+
+    styles = {"her": {"color": "C0"}}
+    fig, ax = plt.subplots()
+    ax.plot([1000, 4000], [0.1, 0.4])
+    right = ax.get_xlim()[1]
+    assert _draw_marks(ax, [{"env": "e", "variants": ["her"], "x": 16000.0, "value": 0.315}], styles, "env_steps")
+    assert ax.get_xlim()[1] == right
+    assert [t.get_text() for t in ax.texts] == ["seed's budget → 16k env steps"]
+    star = ax.lines[-1]
+    assert star.get_marker() == "*" and list(star.get_xdata()) == [right] and list(star.get_ydata()) == [0.315]
+    fig2, ax2 = plt.subplots()
+    ax2.plot([1000, 4000], [0.1, 0.4])
+    assert _draw_marks(ax2, [{"env": "e", "variants": ["her"], "x": 5000.0, "value": None}], styles, "env_steps")
+    assert not ax2.texts and [list(line.get_xdata()) for line in ax2.lines[1:]] == [[5000.0, 5000.0]]
+    assert not _draw_marks(ax2, [], styles, "env_steps")
+    plt.close(fig)
+    plt.close(fig2)
