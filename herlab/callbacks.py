@@ -12,6 +12,7 @@ import copy
 import dataclasses
 import json
 import os
+import socket
 import sys
 from collections import Counter
 from pathlib import Path
@@ -33,8 +34,17 @@ from herlab.validation import validate
 
 BASIC_SWEEPER = "hydra._internal.core_plugins.basic_sweeper.BasicSweeper"
 # Runs of a sweep that herlab refused without marking them failed (their folder holds another config's run, or is
-# in use): one JSON object a line, appended by each job, read by the summary.
+# in use): one JSON object a line, appended by each job, read by the summary. Each sweep keeps its notes in a file
+# of its own (refused-TOKEN.jsonl, the token passed to its jobs in HERLAB_SWEEP_TOKEN), so that two sweeps on one
+# folder neither delete nor read each other's notes; a job started without a sweep's token writes refused.jsonl.
 REFUSED = "refused.jsonl"
+SWEEP_TOKEN = "HERLAB_SWEEP_TOKEN"
+
+
+def refusal_notes(sweep_dir: Path) -> Path:
+    """The file in which this process's sweep collects its refusal notes."""
+    token = os.environ.get(SWEEP_TOKEN)
+    return sweep_dir / (f"refused-{token}.jsonl" if token else REFUSED)
 
 
 def sweep_jobs(config: DictConfig) -> Optional[List[List[str]]]:
@@ -103,7 +113,7 @@ def record_refusal(sweep_dir: Path, run_dir: Path, err: BaseException) -> None:
     """Note that the sweep's run in ``run_dir`` was refused, for :meth:`SweepSummary.on_multirun_end`."""
     sweep_dir.mkdir(parents=True, exist_ok=True)
     line = json.dumps({"folder": str(run_dir), "type": type(err).__name__, "message": str(err)})
-    with open(sweep_dir / REFUSED, "a") as f:  # one short append per job: lines of parallel jobs do not mix
+    with open(refusal_notes(sweep_dir), "a") as f:  # one short append per job: lines of parallel jobs do not mix
         f.write(line + "\n")
 
 
@@ -143,8 +153,12 @@ class SweepSummary(Callback):
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         require_writable(Path(config.hydra.sweep.dir), "hydra.sweep.dir")
-        # A refusal note left by an earlier sweep in this folder is not this sweep's.
-        (Path(config.hydra.sweep.dir) / REFUSED).unlink(missing_ok=True)
+        # This sweep's refusal notes go to a file of its own: a concurrent sweep's are not its own. The token is the
+        # sweep process's (host and pid), the same for every sweep of one process, whose job workers (joblib's
+        # reused ones among them) keep the environment they started with; a note left by a process that died is
+        # not this one's either.
+        os.environ[SWEEP_TOKEN] = f"{socket.gethostname()}-{os.getpid()}"
+        refusal_notes(Path(config.hydra.sweep.dir)).unlink(missing_ok=True)
         prepare_storage(config)
         jobs = sweep_jobs(config)
         search = jobs is None
@@ -204,9 +218,11 @@ class SweepSummary(Callback):
             error = info.get("error") or {}
             why = f"{error.get('type')}: {error.get('message')}" if error else info.get("status")
             print(f"  {info.get('status')}: {folder}: {why}", file=sys.stderr)
+        notes = refusal_notes(sweep_dir)
         refused = []
-        if (sweep_dir / REFUSED).exists():
-            refused = [json.loads(line) for line in (sweep_dir / REFUSED).read_text().splitlines() if line.strip()]
+        if notes.exists():
+            refused = [json.loads(line) for line in notes.read_text().splitlines() if line.strip()]
+            notes.unlink()  # read once, here: what it says is printed below
         # A run refused because another process was training it (two sweeps of one grid on one folder) is that
         # process's: listed, not this sweep's fault, once that process completed it or still trains it.
         elsewhere_done = [note for note in refused if note["type"] == "RunFolderBusy"

@@ -192,6 +192,31 @@ def test_a_run_another_sweep_trained_meanwhile_is_not_this_sweeps_fault(tmp_path
     assert "refused:" not in beside.stderr
 
 
+def test_two_sweeps_on_one_folder_keep_their_refusal_notes_apart(tmp_path, monkeypatch, capsys):
+    """A sweep that starts while another one runs on its folder neither deletes the other's refusal notes (the
+    other would end with exit 0 over a run it refused) nor reads them at its own end."""
+    from omegaconf import OmegaConf
+
+    from herlab.callbacks import SWEEP_TOKEN, SweepSummary, record_refusal, refusal_notes
+
+    sweep = tmp_path / "sweep"
+    ended = OmegaConf.create({"hydra": {"sweep": {"dir": str(sweep)}}})
+    monkeypatch.setenv(SWEEP_TOKEN, "host-1")  # the first sweep's job refuses a run
+    record_refusal(sweep, sweep / "seed0", ValueError("the folder holds another config's run"))
+    first_notes = refusal_notes(sweep)
+    monkeypatch.setenv(SWEEP_TOKEN, "host-2")  # a second sweep starts, and ends with nothing refused
+    assert refusal_notes(sweep) != first_notes
+    refusal_notes(sweep).unlink(missing_ok=True)  # what its start clears
+    SweepSummary().on_multirun_end(ended)
+    assert "refused" not in capsys.readouterr().err and first_notes.exists()
+    monkeypatch.setenv(SWEEP_TOKEN, "host-1")  # the first one ends: its refusal is still there, and fails it
+    with pytest.raises(SystemExit) as err:
+        SweepSummary().on_multirun_end(ended)
+    assert err.value.code == 1
+    assert f"refused: {sweep / 'seed0'}: ValueError: the folder holds another config's run" in capsys.readouterr().err
+    assert not first_notes.exists()  # read once, at its sweep's end
+
+
 def test_a_sweep_rerun_with_another_config_is_refused_and_the_sweep_fails(tmp_path):
     sweep = tmp_path / "sweep"
     # one folder per seed, whatever else the command sets: the second sweep lands on the first one's folders
