@@ -29,7 +29,7 @@ BAND_LABELS = {"iqr": "median, 25–75% band", "ci": "mean, 95% bootstrap CI"}
 CENTRE_NAMES = {"iqr": "median", "ci": "mean"}
 BAND_NAMES = {"iqr": "25–75% of runs", "ci": "95% bootstrap CI of the mean"}
 SEED_MARKS = ("dotted line: the seed's budget; star: the seed's number there, by its own measure (a budget far "
-              "beyond herlab's is named in the corner, its star on the right edge)")
+              "beyond herlab's is named top left, its star on the right edge)")
 BEYOND = 1.5  # a seed's budget more than this many times the x axis is named, not drawn to scale
 FEW_SEEDS = 3  # up to this many seeds a band says little: the runs themselves are drawn
 DPI = 150
@@ -402,9 +402,9 @@ def _draw_marks(ax, marks: Sequence[dict], styles: Mapping[str, dict], x: str) -
     for seed_x in sorted({m["x"] for m in marks} - set(beyond)):
         ax.axvline(seed_x, color="0.35", linestyle=":", lw=1.2, zorder=1)
     if beyond:
-        ax.text(0.98, 0.03, "seed's budget → " + ", ".join(
+        ax.text(0.02, 0.97, "seed's budget → " + ", ".join(
                     f"{format_steps(b)} env steps" if x == "env_steps" else f"{b + 1:g} epochs" for b in beyond),
-                transform=ax.transAxes, ha="right", va="bottom", fontsize=8, color="0.25")
+                transform=ax.transAxes, ha="left", va="top", fontsize=8, color="0.25")  # where curves start low
     for mark in marks:
         if mark["value"] is None:
             continue

@@ -355,7 +355,7 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         if r.runs == 0:
             return "— (not run)"
         if r.seeds == 0:
-            return f"— (none of its {r.runs} runs has this measure)"
+            return f"— (not in its {r.runs} runs)"
         return _mean_std(r.mean, r.std, r.seeds)
 
     def budget(epochs, workers, seeds=None):
@@ -374,7 +374,7 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         "seed's value": [seed_cell(r) for r in frame.itertuples()],
         "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
         "herlab, mean ± sample std": [herlab_cell(r) for r in frame.itertuples()],
-        "herlab's budget": [budget(r.epochs, r.workers) for r in frame.itertuples()],
+        "herlab's budget": [budget(r.epochs, r.workers, r.seeds or None) for r in frame.itertuples()],
         "of the seed's budget": ["—" if _missing(f) else f"{f:.0%}" for f in frame.fraction],
     })
 

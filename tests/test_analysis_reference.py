@@ -168,7 +168,7 @@ def test_the_reference_table_says_why_a_cell_has_no_herlab_number(tmp_path):
 
     table, configs, reference = reference_report_inputs(tmp_path)
     shown = reference_display(reference_table(table, configs, reference), {}, {})
-    assert list(shown["herlab, mean ± sample std"]) == ["— (none of its 2 runs has this measure)", "0.600 (n = 1)",
+    assert list(shown["herlab, mean ± sample std"]) == ["— (not in its 2 runs)", "0.600 (n = 1)",
                                                         "— (not run)"]
     assert list(shown["seed's value"]) == ["0.315", "(reading) PER helps", "“fails”"]
     assert list(shown["of the seed's budget"]) == ["25%", "50%", "—"]

@@ -5,36 +5,36 @@ source: seed 004 (the robot-grasping report), Experiments and Figure 6
 rows:
   - env: fetch_reach
     variant: {buffer: her}
-    claim: "even though the reaching is only trained in single thread, the agent learned in a epoch"
+    claim: "the agent learned in a epoch"
     measure: last
     workers: 1
   - env: fetch_push
     variant: {buffer: uniform}
-    claim: "without using HER, push, slide, and pick & place barely learn nothing in the first epoch"
+    claim: "barely learn nothing in the first epoch"
     measure: last
     workers: 8
   - env: fetch_push
     variant: {buffer: her}
-    claim: "by adding HER into DDPG, an obvious rising the learning curve"
+    claim: "an obvious rising the learning curve"
     measure: last
     workers: 8
   - env: fetch_slide
     variant: {buffer: uniform}
-    claim: "without using HER, push, slide, and pick & place barely learn nothing in the first epoch"
+    claim: "barely learn nothing in the first epoch"
     measure: last
     workers: 8
   - env: fetch_slide
     variant: {buffer: her}
-    claim: "sliding task is more difficult to learn than the pushing and pick & place task"
+    claim: "sliding task is more difficult to learn"
     measure: last
     workers: 8
   - env: fetch_pick_and_place
     variant: {buffer: uniform}
-    claim: "without using HER, push, slide, and pick & place barely learn nothing in the first epoch"
+    claim: "barely learn nothing in the first epoch"
     measure: last
     workers: 8
   - env: fetch_pick_and_place
     variant: {buffer: her}
-    claim: "the rest tasks are gradually learn something but in a very slow process"
+    claim: "gradually learn something but in a very slow process"
     measure: last
     workers: 8

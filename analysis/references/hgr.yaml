@@ -6,14 +6,14 @@ source: seed 001 (the HGR presentation), Conclusions
 rows:
   - env: fetch_push
     variant: {buffer: hgr}
-    claim: "prioritizing episodes and goals ... significantly reduces training time and the amount of collected experience"
+    claim: "significantly reduces training time and the amount of collected experience"
     measure: last
     epochs: 300
     workers: 1
     note: epochs from the authors' repository, not the seed
   - env: fetch_pick_and_place
     variant: {buffer: hgr}
-    claim: "prioritizing episodes and goals ... significantly reduces training time and the amount of collected experience"
+    claim: "significantly reduces training time and the amount of collected experience"
     measure: last
     workers: 1
     epochs: 500

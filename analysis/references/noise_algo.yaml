@@ -4,14 +4,14 @@ source: seed 002 (the HER+PER report), section 3
 rows:
   - env: fetch_slide
     variant: {algo: ddpg, noise: gaussian}
-    claim: "here we experiment with Gaussian and Ornstein–Uhlenbeck noise terms (no result given)"
+    claim: "we experiment with Gaussian and Ornstein–Uhlenbeck ... noise terms"
     measure: last
     epochs: 200
     workers: 1
     task: FetchSlide-v1
   - env: fetch_slide
     variant: {algo: ddpg, noise: ou}
-    claim: "here we experiment with Gaussian and Ornstein–Uhlenbeck noise terms (no result given)"
+    claim: "we experiment with Gaussian and Ornstein–Uhlenbeck ... noise terms"
     measure: last
     epochs: 200
     workers: 1
