@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from matplotlib.ticker import FuncFormatter, MaxNLocator  # noqa: E402
+from matplotlib.transforms import offset_copy  # noqa: E402
 
 from analysis.runs import variant_pairs  # noqa: E402
 from analysis.stats import METRICS, bootstrap_mean_ci  # noqa: E402
@@ -30,6 +31,7 @@ CENTRE_NAMES = {"iqr": "median", "ci": "mean"}
 BAND_NAMES = {"iqr": "25–75% of runs", "ci": "95% bootstrap CI of the mean"}
 SEED_MARKS = ("dotted line: the seed's budget; star: the seed's number there, by its own measure (a budget far "
               "beyond herlab's is named top left, its star on the right edge)")
+STAR_GAP = 0.03  # stars of one budget closer than this in success rate are drawn side by side
 BEYOND = 1.5  # a seed's budget more than this many times the x axis is named, not drawn to scale
 FEW_SEEDS = 3  # up to this many seeds a band says little: the runs themselves are drawn
 DPI = 150
@@ -405,15 +407,17 @@ def _draw_marks(ax, marks: Sequence[dict], styles: Mapping[str, dict], x: str) -
         ax.text(0.02, 0.97, "seed's budget → " + ", ".join(
                     f"{format_steps(b)} env steps" if x == "env_steps" else f"{b + 1:g} epochs" for b in beyond),
                 transform=ax.transAxes, ha="left", va="top", fontsize=8, color="0.25")  # where curves start low
-    for mark in marks:
-        if mark["value"] is None:
-            continue
-        at_edge = mark["x"] in beyond
-        for variant in mark["variants"]:
-            if variant in styles:
-                ax.plot([right if at_edge else mark["x"]], [mark["value"]], linestyle="none", marker="*",
-                        markersize=13, color=styles[variant]["color"], markeredgecolor="black",
-                        markeredgewidth=0.8, zorder=5, clip_on=not at_edge)
+    stars = sorted(((right if m["x"] in beyond else m["x"], m["value"], m["x"] in beyond, v) for m in marks
+                    if m["value"] is not None for v in m["variants"] if v in styles), key=lambda s: (s[0], s[1]))
+    shift, previous = 0, None
+    for star_x, value, at_edge, variant in stars:
+        # stars at one budget closer than STAR_GAP in value would hide each other: each such one moves a step right
+        near = previous is not None and previous[0] == star_x and value - previous[1] < STAR_GAP
+        shift = shift + 1 if near else 0
+        previous = (star_x, value)
+        ax.plot([star_x], [value], linestyle="none", marker="*", markersize=13, color=styles[variant]["color"],
+                markeredgecolor="black", markeredgewidth=0.8, zorder=5, clip_on=not at_edge,
+                transform=offset_copy(ax.transData, fig=ax.figure, x=9 * shift, units="points"))
     if beyond:
         ax.set_xlim(right=right)
     return bool(marks)

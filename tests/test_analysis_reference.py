@@ -198,3 +198,28 @@ def test_a_budget_far_beyond_the_axis_is_named_and_its_star_sits_on_the_right_ed
     assert not _draw_marks(ax2, [], styles, "env_steps")
     plt.close(fig)
     plt.close(fig2)
+
+
+def test_stars_of_nearly_one_value_at_one_budget_are_drawn_side_by_side():
+    """Table 1's PickAndPlace cells (0.776 and 0.778) would be one star: the second is moved 9 points right, a
+    star of a clearly different value is not."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from analysis.figures import _draw_marks
+
+    fig, ax = plt.subplots()
+    ax.plot([1000, 4000], [0.1, 0.4])
+    styles = {"her": {"color": "C0"}, "per": {"color": "C1"}, "other": {"color": "C2"}}
+    _draw_marks(ax, [{"env": "e", "variants": ["her"], "x": 3000.0, "value": 0.776},
+                     {"env": "e", "variants": ["per"], "x": 3000.0, "value": 0.778},
+                     {"env": "e", "variants": ["other"], "x": 3000.0, "value": 0.2}], styles, "env_steps")
+    stars = {line.get_color(): line for line in ax.lines if line.get_marker() == "*"}
+
+    def shift_in_points(star):
+        point = (star.get_xdata()[0], star.get_ydata()[0])
+        return (star.get_transform().transform(point) - ax.transData.transform(point)) * 72 / fig.dpi
+
+    assert np.allclose(shift_in_points(stars["C0"]), 0) and np.allclose(shift_in_points(stars["C2"]), 0)
+    assert np.allclose(shift_in_points(stars["C1"]), (9, 0))
+    plt.close(fig)
