@@ -297,8 +297,8 @@ def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) ->
     runs of that env and variant scored by the seed's own measure. ``configs``: each run folder's flat config.
     Columns: env, variant (the reference's, as key=value), seed_value, seed_claim, seed_paraphrase, measure,
     seed_epochs, seed_workers, seed_seeds, runs (herlab's of the cell), seeds (those with a score by the measure),
-    mean, std, epochs, workers, env_steps (herlab's, the
-    most any run had) and fraction (herlab's episodes over the seed's: epochs x workers)."""
+    mean, std, epochs, workers, env_steps (herlab's, the most any run had) and fraction (herlab's episodes over the
+    seed's: epochs x workers)."""
     from analysis.reference import budget_fraction
 
     rows = []
@@ -311,10 +311,10 @@ def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) ->
         workers = max(int(configs[f].get("budget.workers") or 1) for f in chosen) if chosen else None
         rows.append({"env": ref.env, "variant": ", ".join(f"{k}={v}" for k, v in ref.variant.items()),
                      "seed_value": ref.value, "seed_claim": ref.claim, "seed_paraphrase": ref.paraphrase,
-                     "measure": ref.measure,
-                     "seed_epochs": ref.epochs, "seed_workers": ref.workers, "seed_seeds": ref.seeds,
-                     "runs": len(chosen), "seeds": summary["n"], "mean": summary["mean"], "std": summary["std"], "epochs": epochs,
-                     "workers": workers, "env_steps": float(runs.env_steps.max()) if chosen else None,
+                     "measure": ref.measure, "seed_epochs": ref.epochs, "seed_workers": ref.workers,
+                     "seed_seeds": ref.seeds, "runs": len(chosen), "seeds": summary["n"], "mean": summary["mean"],
+                     "std": summary["std"], "epochs": epochs, "workers": workers,
+                     "env_steps": float(runs.env_steps.max()) if chosen else None,
                      "fraction": budget_fraction(ref, epochs, workers) if epochs is not None else None})
     return pd.DataFrame(rows)
 
