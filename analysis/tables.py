@@ -365,7 +365,9 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         if not _missing(workers):
             parts.append(f"{int(workers)} worker{'s' if int(workers) > 1 else ''}")
         text = " × ".join(parts)
-        return text + ("" if seeds is None or _missing(seeds) else f", {int(seeds)} seeds")
+        if seeds is None or _missing(seeds):
+            return text
+        return text + f", {int(seeds)} seed{'s' if int(seeds) != 1 else ''}"
 
     return pd.DataFrame({
         "env": [env_names.get(e, e) for e in frame.env],

@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 
 from analysis.runs import load_runs, long_table
+from analysis.stats import Final
 from analysis.tables import results_table
 
 REPO = Path(__file__).resolve().parent.parent
@@ -27,13 +28,22 @@ def test_there_are_committed_presets():
     assert PRESETS, "results/ holds no preset with runs/"
 
 
+def report_measure(preset: str) -> Final:
+    """How the committed report scored its runs: the --measure and --last of the command its summary.md records."""
+    command = re.search(r"^Command: `([^`]*)`", (RESULTS / preset / "report" / "summary.md").read_text(), re.M)
+    assert command, f"{preset}'s summary.md records no command"
+    measure = re.search(r"--measure (\S+)", command.group(1))
+    last = re.search(r"--last (\d+)", command.group(1))
+    return Final(measure.group(1) if measure else "last", int(last.group(1)) if last else None)
+
+
 @pytest.mark.parametrize("preset", PRESETS)
 def test_results_table_regenerates_from_the_committed_runs(preset):
-    """The committed results.csv is what analysis makes of the committed runs today (the IQM intervals come from a
-    seeded bootstrap, so they are reproduced exactly too)."""
+    """The committed results.csv is what analysis makes of the committed runs today, by the measure its recorded
+    command names (the IQM intervals come from a seeded bootstrap, so they are reproduced exactly too)."""
     run_set = load_runs([RESULTS / preset / "runs"])
     table = long_table(run_set)
-    fresh = results_table(table[table.status == "completed"])
+    fresh = results_table(table[table.status == "completed"], report_measure(preset))
     committed = pd.read_csv(RESULTS / preset / "report" / "results.csv")
     fresh = pd.read_csv(pd.io.common.StringIO(fresh.to_csv(index=False)))  # the same round trip through CSV
     assert list(fresh.columns) == list(committed.columns)
