@@ -6,7 +6,7 @@
 Everything runs with one torch thread, except the 8-worker rows that say otherwise. Sections:
 
 1. env steps/s of whole training runs (FetchPush, paper schedule: cycles of 2 episodes then 40 batches of 256,
-   3x256 nets, 10 test episodes per epoch) for herlab and for plain SB3 DDPG/TD3 + HerReplayBuffer (future, k=4)
+   3x256 nets, 20 test episodes per epoch) for herlab and for plain SB3 DDPG/TD3 + HerReplayBuffer (future, k=4)
    configured the same (SB3 evaluates through EvalCallback at the same points); herlab with per and hgr; herlab
    with n_envs = 1, 2, 4 (4 episodes per cycle, subprocess envs). Each run has a fresh process to itself; runs
    are interleaved over rounds so machine drift cancels; the table shows the median over rounds.
@@ -23,7 +23,7 @@ Everything runs with one torch thread, except the 8-worker rows that say otherwi
    float32 ceiling: how much faster that run would be if its updates cost no more than the minimal PyTorch loop's
    and collection no more than the env's own step, as a ratio to herlab and to SB3.
 
-The last line is ``herlab/sb3 env-steps ratio: X.XX`` (DDPG+HER).
+The last line is ``herlab/sb3 env-steps ratio: X.XX`` (DDPG+HER); ``--ratio`` runs only the two rows it compares.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 import torch as th
+from omegaconf import OmegaConf
 
 from herlab.precision import native_bfloat16
 from herlab.run_folder import cpu_model
@@ -49,6 +50,8 @@ REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
 ENV_ID = "FetchPush-v4"
+# the SB3 and minimal runs test as many episodes per epoch as herlab's budget=paper (baselines' 10 x 2)
+TEST_EPISODES = int(OmegaConf.load(REPO / "conf" / "budget" / "paper.yaml").eval_episodes)
 
 
 def herlab_config(overrides, threads: int = 1):
@@ -107,7 +110,7 @@ def sb3_steps_per_s(algo: str, epochs: int, cycles: int) -> float:
         policy_kwargs=dict(net_arch=[256, 256, 256]), seed=0, device="cpu", verbose=0,
     )
     steps = epochs * cycles * 100
-    evaluate = EvalCallback(eval_env, n_eval_episodes=10, eval_freq=cycles * 100, verbose=0)
+    evaluate = EvalCallback(eval_env, n_eval_episodes=TEST_EPISODES, eval_freq=cycles * 100, verbose=0)
     model.learn(total_timesteps=steps, callback=evaluate)
     return steps / (time.perf_counter() - start)
 
@@ -226,7 +229,7 @@ def minimal_ddpg_update(n: int, width: int = 256):
 def minimal_ddpg_her(epochs: int, cycles: int, env_id: str = ENV_ID) -> tuple:
     """(env steps/s, last test success rate) of the same training run written as plainly as gymnasium, numpy and
     PyTorch allow: one env, future relabeling with k=4, running mean/std normalization, the behaviour policy's
-    noise, 10 test episodes per epoch and :class:`MinimalDDPG`. Nothing a framework adds (configs, logging, checkpoints, several buffers and
+    noise, 20 test episodes per epoch and :class:`MinimalDDPG`. Nothing a framework adds (configs, logging, checkpoints, several buffers and
     strategies): the practical limit of a whole run with these libraries."""
     import gymnasium as gym
     import gymnasium_robotics
@@ -291,7 +294,7 @@ def minimal_ddpg_her(epochs: int, cycles: int, env_id: str = ENV_ID) -> tuple:
                 learner.step(norm(states[ep, t], goal), th.from_numpy(actions[ep, t]),
                              th.from_numpy(reward)[:, None], norm(states[ep, t + 1], goal))
             learner.update_targets()
-        success = np.mean([episode(eval_env, explore=False)[4] for _ in range(10)])
+        success = np.mean([episode(eval_env, explore=False)[4] for _ in range(TEST_EPISODES)])
     return epochs * cycles * 100 / (time.perf_counter() - start), float(success)
 
 
@@ -486,15 +489,27 @@ def isolated(name: str, epochs: int, cycles: int, blas_threads: int = 1) -> floa
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def interleaved_medians(runs: dict, rounds: int) -> dict:
-    """Row -> median env steps/s over ``rounds``, each round timing every row once in turn (``runs``: row -> a
+def interleaved_rates(runs: dict, rounds: int) -> dict:
+    """Row -> env steps/s of each of ``rounds`` rounds, each round timing every row once in turn (``runs``: row -> a
     function timing one run), so that machine drift falls on all rows alike."""
     rates = {row: [] for row in runs}
     for r in range(rounds):
         for row, timed in runs.items():
             rates[row].append(timed())
             print(f"  round {r + 1}/{rounds}: {row}: {rates[row][-1]:.1f} env steps/s", flush=True)
-    return {row: statistics.median(v) for row, v in rates.items()}
+    return rates
+
+
+def interleaved_medians(runs: dict, rounds: int) -> dict:
+    """Row -> median env steps/s over the rounds of :func:`interleaved_rates`."""
+    return {row: statistics.median(v) for row, v in interleaved_rates(runs, rounds).items()}
+
+
+def sb3_ratio(rates: dict) -> None:
+    """The closing lines: herlab's DDPG+HER env steps/s over SB3's, per round and as the ratio of the medians."""
+    herlab, sb3 = rates["herlab ddpg+her"], rates["sb3 ddpg+her"]
+    print(f"\nherlab/sb3 ddpg+her per round: {', '.join(f'{h / b:.2f}' for h, b in zip(herlab, sb3))}")
+    print(f"\nherlab/sb3 env-steps ratio: {statistics.median(herlab) / statistics.median(sb3):.2f}")
 
 
 def worker_table(cycles: int, rounds: int) -> None:
@@ -535,6 +550,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=None)
     parser.add_argument("--workers", action="store_true", help="only the 8-emulated-workers table")
     parser.add_argument("--blas", action="store_true", help="only numpy's BLAS threads, 1 against all cores")
+    parser.add_argument("--ratio", action="store_true", help="only the herlab and SB3 DDPG+HER runs and their ratio")
     parser.add_argument("--run", help=argparse.SUPPRESS)  # internal: one whole run, in the child of isolated()
     parser.add_argument("--epochs", type=int, help=argparse.SUPPRESS)
     parser.add_argument("--cycles", type=int, help=argparse.SUPPRESS)
@@ -552,8 +568,9 @@ def main() -> None:
 
     print(f"CPU: {cpu_model()}, torch capability {th.backends.cpu.get_cpu_capability()}; bfloat16 rows "
           + ("included (native bfloat16)" if native_bfloat16() else "left out: no native bfloat16 on this CPU"))
-    names = list(whole_runs(epochs, cycles))
-    median = interleaved_medians({name: lambda n=name: isolated(n, epochs, cycles) for name in names}, rounds)
+    names = ["herlab ddpg+her", "sb3 ddpg+her"] if args.ratio else list(whole_runs(epochs, cycles))
+    rates = interleaved_rates({name: lambda n=name: isolated(n, epochs, cycles) for name in names}, rounds)
+    median = {row: statistics.median(v) for row, v in rates.items()}
 
     print(f"\n## env steps/s, FetchPush, paper schedule, {epochs} epoch(s) x {cycles} cycles, 1 torch thread, "
           f"median of {rounds} round(s)\n")
@@ -564,6 +581,8 @@ def main() -> None:
         # n_envs rows collect 4 episodes per cycle (half the updates per env step): no like-for-like SB3 run
         ratio = "—" if "n_envs" in name else f"{value / base:.2f}x"
         print(f"| {name} | {value:.1f} | {ratio} |")
+    if args.ratio:
+        return sb3_ratio(rates)
 
     worker_table(worker_cycles, rounds)
 
@@ -608,9 +627,7 @@ def main() -> None:
           f"{breakdown['wall_ms']:.0f} ms per cycle: {speedup:.2f}x herlab, "
           f"{speedup * median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}x SB3")
 
-    per_round = ", ".join(f"{h / b:.2f}" for h, b in zip(rates["herlab ddpg+her"], rates["sb3 ddpg+her"]))
-    print(f"\nherlab/sb3 ddpg+her per round: {per_round}")
-    print(f"\nherlab/sb3 env-steps ratio: {median['herlab ddpg+her'] / median['sb3 ddpg+her']:.2f}")
+    sb3_ratio(rates)
 
 
 if __name__ == "__main__":
