@@ -229,8 +229,8 @@ def minimal_ddpg_update(n: int, width: int = 256):
 def minimal_ddpg_her(epochs: int, cycles: int, env_id: str = ENV_ID) -> tuple:
     """(env steps/s, last test success rate) of the same training run written as plainly as gymnasium, numpy and
     PyTorch allow: one env, future relabeling with k=4, running mean/std normalization, the behaviour policy's
-    noise, 20 test episodes per epoch and :class:`MinimalDDPG`. Nothing a framework adds (configs, logging, checkpoints, several buffers and
-    strategies): the practical limit of a whole run with these libraries."""
+    noise, 20 test episodes per epoch and :class:`MinimalDDPG`. Nothing a framework adds (configs, logging,
+    checkpoints, several buffers and strategies): the practical limit of a whole run with these libraries."""
     import gymnasium as gym
     import gymnasium_robotics
 

@@ -5,7 +5,9 @@
 One row per run folder (a run.json under CAMPAIGN_FOLDER): its status, epochs done of its budget, the CPU of each
 of its segments (run.json: where it started and each resume), the seconds per epoch of its last 10 epochs and what
 its remaining epochs cost at that speed. With --queue, the queue's lines that no run folder answers yet are counted
-as queued runs. It only reads: nothing is written.
+as queued runs: a folder answers a line when it lies in the line's hydra.sweep.dir and every key=value of its name
+is one of the line's overrides (a run folder whose name was cut to a hash answers none). It only reads: nothing is
+written.
 """
 
 from __future__ import annotations
@@ -13,8 +15,9 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import shlex
 import sys
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Dict, List, Optional
 
 RECENT_EPOCHS = 10  # the speed a run's remaining epochs are costed at: its last ones, on the machine it is on now
@@ -57,11 +60,25 @@ def run_rows(campaign: Path) -> List[Dict[str, object]]:
     return rows
 
 
+def overrides(line: str) -> Dict[str, str]:
+    """A queue line's key=value overrides, keys without Hydra's + / ++ prefix."""
+    pairs = (token.split("=", 1) for token in shlex.split(line) if "=" in token and not token.startswith("-"))
+    return {key.lstrip("+"): value for key, value in pairs}
+
+
+def answers(run: str, line: Dict[str, str]) -> bool:
+    """Whether the run folder ``run`` (relative to the campaign folder) is the run of a line with these overrides."""
+    folder = PurePosixPath(run)
+    if "hydra.sweep.dir" not in line or folder.parent != PurePosixPath(line["hydra.sweep.dir"]):
+        return False
+    pairs = [part.split("=", 1) for part in folder.name.split(",")]
+    return all(len(pair) == 2 and line.get(pair[0].lstrip("+")) == pair[1] for pair in pairs)
+
+
 def queued_lines(queue: Path, rows: List[Dict[str, object]]) -> int:
-    """Queue lines beyond the runs that have folders: each line is one run, so the difference is what has not
-    started."""
-    lines = [line for line in queue.read_text().splitlines() if line.strip() and not line.startswith("#")]
-    return max(0, len(lines) - len(rows))
+    """The queue's lines (one run each) that no run folder answers: the runs that have not started."""
+    lines = [overrides(line) for line in queue.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    return sum(not any(answers(str(r["run"]), line) for r in rows) for line in lines)
 
 
 def hours(seconds: Optional[float]) -> str:

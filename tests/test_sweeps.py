@@ -378,8 +378,15 @@ def test_campaign_status_tabulates_epochs_cpus_speed_and_what_is_left(tmp_path):
     # 21 epochs of 40 s each after a first one of 100 s: the last 10 cost 40 s each
     walls = [100.0 + 40.0 * i for i in range(21)]
     (run / "metrics.csv").write_text("epoch,wall_s\n" + "".join(f"{i},{w}\n" for i, w in enumerate(walls)))
+    # a committed run whose line has left the queue: the queue's other lines are still all queued
+    done = tmp_path / "per_vs_her_200" / "buffer=her,seed=1"
+    done.mkdir()
+    (done / "run.json").write_text(json.dumps({"status": "completed", "epochs": 200, "epochs_completed": 200}))
     queue = tmp_path / "queue.txt"
-    queue.write_text("# comment\npython -m herlab a\npython -m herlab b\npython -m herlab c\n")
+    command = ("python -m herlab +sweep=per_vs_her buffer={} seed={} "
+               "'hydra.job.config.override_dirname.exclude_keys=[seed]' hydra.sweep.dir={}\n")
+    queue.write_text("# comment\n" + command.format("per", 0, "per_vs_her_200")  # answered by seed=0's folder
+                     + command.format("her", 2, "per_vs_her_200") + command.format("her", 1, "elsewhere"))
     out = subprocess.run([sys.executable, str(REPO / "sweeps" / "campaign_status.py"), str(tmp_path), "--queue",
                           str(queue)], capture_output=True, text=True, check=True).stdout
     (row,) = [line for line in out.splitlines() if "seed=0" in line]
