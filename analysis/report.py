@@ -149,7 +149,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
     out.mkdir(parents=True, exist_ok=True)
     written: List[Path] = []
     table = long_table(run_set)
-    table.to_csv(out / "runs.csv", index=False)
+    table.assign(folder=table.folder.map(shown_folder)).to_csv(out / "runs.csv", index=False)
     written.append(out / "runs.csv")
 
     included = table[table.status == "completed"]
@@ -260,7 +260,7 @@ def summary_text(run_set, command, x, band, final, results, shown, written) -> s
     lines += ["", "## Runs not included", ""]
     if run_set.excluded:
         lines += ["| status | folder | why |", "| --- | --- | --- |"]
-        lines += [f"| {r.status} | {r.folder} | {_cell(r.reason)} |" for r in run_set.excluded]
+        lines += [f"| {r.status} | {shown_folder(r.folder)} | {_cell(r.reason)} |" for r in run_set.excluded]
     else:
         lines.append("None: every run found completed.")
     if run_set.duplicates:
@@ -268,7 +268,8 @@ def summary_text(run_set, command, x, band, final, results, shown, written) -> s
                   "A run with the same config and seed as another (a copied run folder) is counted once: "
                   "counted twice, one run would weigh as two seeds.", "",
                   "| dropped | duplicate of (counted) | why |", "| --- | --- | --- |"]
-        lines += [f"| {r.folder} | {r.duplicate_of} | {_cell(r.reason)} |" for r in run_set.duplicates]
+        lines += [f"| {shown_folder(r.folder)} | {shown_folder(r.duplicate_of)} | {_cell(r.reason)} |"
+                  for r in run_set.duplicates]
     if run_set.aliases:
         lines += ["", "## Folders reached more than once, read once", ""]
         lines += [f"- {alias} is {real}" for alias, real in run_set.aliases]
@@ -276,6 +277,17 @@ def summary_text(run_set, command, x, band, final, results, shown, written) -> s
         lines += ["", "## Results", "", to_markdown(shown)]
     lines += ["", "## Files", ""] + [f"- {p.name}" for p in written]
     return "\n".join(lines) + "\n"
+
+
+def shown_folder(folder) -> str:
+    """A run folder as the report files write it: relative to the working directory when it lies under it (a report
+    regenerated from another checkout, `python -m analysis results/...` from its root, is then byte-identical),
+    else its absolute path."""
+    path = Path(folder)
+    try:
+        return path.relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return str(path)
 
 
 def _cell(text: str) -> str:

@@ -1,13 +1,16 @@
 """What a campaign folder's runs have done and what they still cost, as the Markdown table results/STATUS.md keeps.
 
     python sweeps/campaign_status.py CAMPAIGN_FOLDER [--queue sweeps/campaign.txt]
+    python sweeps/campaign_status.py results/PRESET/runs --results
 
 One row per run folder (a run.json under CAMPAIGN_FOLDER): its status, epochs done of its budget, the CPU of each
 of its segments (run.json: where it started and each resume), the seconds per epoch of its last 10 epochs and what
 its remaining epochs cost at that speed. With --queue, the queue's lines that no run folder answers yet are counted
 as queued runs: a folder answers a line when it lies in the line's hydra.sweep.dir and every key=value of its name
-is one of the line's overrides (a run folder whose name was cut to a hash answers none). It only reads: nothing is
-written.
+is one of the line's overrides (a run folder whose name was cut to a hash answers none). With --results, the
+completed runs' results instead, as a results/<preset>/README.md lists them: the final policy's test, the last 5
+evaluations, the mean of the last 10% (analysis' default final success), the wall time, CPU and commit. It only
+reads: nothing is written.
 """
 
 from __future__ import annotations
@@ -20,15 +23,23 @@ import sys
 from pathlib import Path, PurePosixPath
 from typing import Dict, List, Optional
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis.stats import final_score  # noqa: E402
+
 RECENT_EPOCHS = 10  # the speed a run's remaining epochs are costed at: its last ones, on the machine it is on now
+
+
+def metrics_rows(metrics: Path) -> List[Dict[str, str]]:
+    """metrics.csv's rows (none when the run has not written one yet)."""
+    if not metrics.exists():
+        return []
+    with open(metrics, newline="") as f:
+        return list(csv.DictReader(f))
 
 
 def seconds_per_epoch(metrics: Path, recent: int = RECENT_EPOCHS) -> Optional[float]:
     """The mean wall seconds of the run's last ``recent`` epochs (metrics.csv's cumulative ``wall_s``)."""
-    if not metrics.exists():
-        return None
-    with open(metrics, newline="") as f:
-        rows = [row for row in csv.DictReader(f) if row.get("wall_s")]
+    rows = [row for row in metrics_rows(metrics) if row.get("wall_s")]
     if len(rows) < 2:
         return float(rows[0]["wall_s"]) if rows else None
     window = rows[-(recent + 1):]
@@ -54,9 +65,15 @@ def run_rows(campaign: Path) -> List[Dict[str, object]]:
         done, planned = int(info.get("epochs_completed") or 0), int(info.get("epochs") or 0)
         speed = seconds_per_epoch(info_path.parent / "metrics.csv")
         left = None if speed is None or info.get("status") == "completed" else (planned - done) * speed
+        metrics = metrics_rows(info_path.parent / "metrics.csv")
+        final_test = info.get("final_test") or {}
         rows.append({"run": str(info_path.parent.relative_to(campaign)), "status": info.get("status"),
                      "done": done, "planned": planned, "cpu": "; ".join(cpus(info)), "s_per_epoch": speed,
-                     "left_s": left, "final_test": (info.get("final_test") or {}).get("success_rate")})
+                     "left_s": left, "final_test": final_test.get("success_rate"),
+                     "final_test_episodes": final_test.get("episodes"),
+                     "success": [float(row["success_rate"]) for row in metrics if row.get("success_rate")],
+                     "wall_s": float(metrics[-1]["wall_s"]) if metrics and metrics[-1].get("wall_s") else None,
+                     "commit": (info.get("commit") or "not recorded")[:7]})
     return rows
 
 
@@ -98,15 +115,36 @@ def table(rows: List[Dict[str, object]], queued: int = 0) -> str:
     return "\n".join(out)
 
 
+def results_table(rows: List[Dict[str, object]]) -> str:
+    """The completed runs, a row each: what a results/<preset>/README.md shows of them."""
+    out = ["| run | status | final test (the final policy) | test success, last 5 evaluations | last 10% of "
+           "evaluations | wall time | CPU; commit |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        if r["status"] != "completed":
+            continue
+        final = ("—" if r["final_test"] is None
+                 else f"{r['final_test']:g} over {r['final_test_episodes']} episodes")
+        last = ", ".join(f"{v:g}" for v in r["success"][-5:]) or "—"
+        mean = f"{final_score(r['success']):.3f}" if r["success"] else "—"
+        wall = "—" if r["wall_s"] is None else f"{r['wall_s']:,.0f} s"
+        out.append(f"| {PurePosixPath(str(r['run'])).name} | completed, {r['done']} epochs | {final} | {last} | "
+                   f"{mean} | {wall} | {r['cpu']}; {r['commit']} |")
+    return "\n".join(out)
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("campaign", type=Path, help="the folder the lanes run in")
     parser.add_argument("--queue", type=Path, help="the queue the lanes take their lines from")
+    parser.add_argument("--results", action="store_true", help="the completed runs' results instead")
     args = parser.parse_args(argv)
     if not args.campaign.is_dir():
         print(f"campaign_status: {args.campaign} is not a folder", file=sys.stderr)
         return 2
     rows = run_rows(args.campaign)
+    if args.results:
+        print(results_table(rows))
+        return 0
     print(table(rows, queued_lines(args.queue, rows) if args.queue else 0))
     return 0
 

@@ -87,6 +87,21 @@ def test_a_sweep_given_as_an_absolute_and_a_relative_path_is_counted_once(tmp_pa
     assert len(pd.read_csv(out / "runs.csv")) == 4  # 2 runs x 2 epochs, not 8
 
 
+def test_report_files_name_run_folders_relative_to_the_working_directory(tmp_path, monkeypatch):
+    # a committed report regenerated from another checkout writes the same runs.csv and summary.md
+    two_seeds(tmp_path / "sweep")
+    make_run(tmp_path / "sweep", "her-2", [0.0], seed=2, status="failed")
+    monkeypatch.chdir(tmp_path)
+    assert analysis_main([str(tmp_path / "sweep"), "--out", "report"]) == 1  # a run left out
+    assert sorted(set(pd.read_csv(tmp_path / "report" / "runs.csv").folder)) == ["sweep/her-0", "sweep/her-1",
+                                                                                 "sweep/her-2"]
+    assert "| failed | sweep/her-2 |" in (tmp_path / "report" / "summary.md").read_text()
+    # a folder outside the working directory keeps its absolute path
+    monkeypatch.chdir(tmp_path / "sweep" / "her-0")
+    assert analysis_main([str(tmp_path / "sweep"), "--out", str(tmp_path / "outside")]) == 1
+    assert str(tmp_path / "sweep" / "her-1") in set(pd.read_csv(tmp_path / "outside" / "runs.csv").folder)
+
+
 def test_a_run_reached_through_a_symlink_is_counted_once(tmp_path):
     two_seeds(tmp_path / "sweep")
     (tmp_path / "gathered").mkdir()

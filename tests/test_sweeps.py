@@ -395,3 +395,24 @@ def test_campaign_status_tabulates_epochs_cpus_speed_and_what_is_left(tmp_path):
     assert cells[3] == "AMD EPYC (family 25, model 1), AVX2; Intel Xeon (family 6, model 143), AVX512"
     assert cells[4] == "40" and cells[5] == f"{179 * 40 / 3600:.1f} h"
     assert "| 2 more queued |" in out
+
+
+def test_campaign_status_results_lists_the_completed_runs_as_a_results_readme_does(tmp_path):
+    import subprocess
+
+    runs = tmp_path / "runs"
+    for name, status in (("buffer=her,seed=0", "completed"), ("buffer=her,seed=1", "running")):
+        (runs / name).mkdir(parents=True)
+        info = {"status": status, "epochs": 20, "epochs_completed": 20 if status == "completed" else 3,
+                "cpu": "AMD EPYC (family 25, model 1)", "cpu_capability": "AVX2", "commit": "84d0257bd05dee81",
+                "final_test": {"episodes": 50, "success_rate": 0.58, "after_epochs": 20}}
+        (runs / name / "run.json").write_text(json.dumps(info))
+        # success 0.05 * epoch: the last 10% of 20 evaluations are the last 2, 0.9 and 0.95
+        (runs / name / "metrics.csv").write_text("epoch,success_rate,wall_s\n" + "".join(
+            f"{i},{0.05 * i:.2f},{40.0 * (i + 1)}\n" for i in range(20)))
+    out = subprocess.run([sys.executable, str(REPO / "sweeps" / "campaign_status.py"), str(runs), "--results"],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    assert len(out) == 3  # header, rule, the completed run: the running one is not a result yet
+    cells = [c.strip() for c in out[2].strip("|").split("|")]
+    assert cells == ["buffer=her,seed=0", "completed, 20 epochs", "0.58 over 50 episodes",
+                     "0.75, 0.8, 0.85, 0.9, 0.95", "0.925", "800 s", "AMD EPYC (family 25, model 1), AVX2; 84d0257"]
