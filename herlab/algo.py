@@ -104,6 +104,11 @@ def to_tensors(batches: Sequence[GoalBatch], normalize: ObsGoalNormalizer, devic
 TARGET_PASS_ROWS = 1024
 
 
+def mean_abs_td(current_q: Sequence[th.Tensor], target_q: th.Tensor) -> th.Tensor:
+    """(B,) mean over the critics of |Q_i(s, a) - y|."""
+    return th.stack([(q - target_q).abs() for q in current_q]).mean(dim=0).squeeze(1)
+
+
 class ReplayTargets:
     """Replay batches paired with their TD targets, for every learner; each defines :meth:`td_target`."""
 
@@ -114,6 +119,17 @@ class ReplayTargets:
 
     def td_target(self, data: LearnerBatch) -> th.Tensor:
         raise NotImplementedError
+
+    def current_q(self, data: LearnerBatch) -> List[th.Tensor]:
+        """Q(s, a) of the batch's actions, (B, 1) for each critic (one for DDPG and DQN, two for TD3)."""
+        raise NotImplementedError
+
+    def abs_td_errors(self, batch: GoalBatch) -> np.ndarray:
+        """|delta| = |Q(s, a) - y| of each transition of ``batch`` under the networks as they are (the mean over the
+        critics, what a prioritized buffer gets after a step), without a gradient step."""
+        data = to_tensors([batch], self.normalizer, self.device)
+        with th.no_grad():
+            return mean_abs_td(self.current_q(data), self.td_target(data)).cpu().numpy()
 
     def clip_target(self, target_q: th.Tensor) -> th.Tensor:
         return target_q if self.target_bounds is None else target_q.clamp(*self.target_bounds)
@@ -154,6 +170,9 @@ class GoalConditionedTrain(ReplayTargets):
         state_action = th.cat([observation, action], dim=1)
         return [forward(q_network, state_action, self.precision) for q_network in q_networks]
 
+    def current_q(self, data: LearnerBatch) -> List[th.Tensor]:
+        return self.q_values(self.critic.q_networks, data.observation, data.action)
+
     def td_target(self, data: LearnerBatch) -> th.Tensor:
         with th.no_grad():
             next_action = forward(self.actor_target.mu, data.next_observation, self.precision)
@@ -173,7 +192,7 @@ class GoalConditionedTrain(ReplayTargets):
         critic_losses, actor_losses, q_means = [], [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            current_q = self.q_values(self.critic.q_networks, data.observation, data.action)
+            current_q = self.current_q(data)
             td_errors = [q - target_q for q in current_q]
             # Seed 001 eq. (1)-(2): the IS-weighted squared TD error, summed over the critics (without prioritization
             # every weight is 1).
@@ -187,8 +206,8 @@ class GoalConditionedTrain(ReplayTargets):
             if self.update_order == "critic_first":  # TD3's order: the actor's gradient through the stepped critic
                 adam_step(self.critic.optimizer)
             if prioritized:  # they get the mean |delta| over the critics
-                abs_td = th.stack([delta.abs() for delta in td_errors]).mean(dim=0).squeeze(1)
-                self.replay_buffer.update_priorities(batch, abs_td.detach().cpu().numpy())
+                abs_td = mean_abs_td([q.detach() for q in current_q], target_q)
+                self.replay_buffer.update_priorities(batch, abs_td.cpu().numpy())
             critic_losses.append(critic_loss.detach())
             q_means.append(current_q[0].detach().mean())
 
@@ -249,8 +268,7 @@ class HerlabDQN(ReplayTargets, DQN):
         losses, q_means = [], []
         for batch, data, target_q in self.replay_batches(gradient_steps, batch_size):
             self._n_updates += 1
-            # SB3's Q-network without its Flatten feature extractor
-            current_q = forward(self.q_net.q_net, data.observation, self.precision).gather(1, data.action.long())
+            (current_q,) = self.current_q(data)
             delta = current_q - target_q
             squared = data.weight * delta.pow(2) if prioritized else delta.pow(2)
             loss = squared.mean()
@@ -263,6 +281,10 @@ class HerlabDQN(ReplayTargets, DQN):
             losses.append(loss.detach())
             q_means.append(current_q.detach().mean())
         return TrainStats(critic_loss=mean_of(losses), actor_loss=None, q_mean=mean_of(q_means))
+
+    def current_q(self, data: LearnerBatch) -> List[th.Tensor]:
+        # SB3's Q-network without its Flatten feature extractor
+        return [forward(self.q_net.q_net, data.observation, self.precision).gather(1, data.action.long())]
 
     def update_targets(self) -> None:
         polyak_update(self.q_net.parameters(), self.q_net_target.parameters(), self.tau)
@@ -407,6 +429,10 @@ class GoalAgent:
         if explore:
             action = self.exploration(action)
         return action
+
+    def abs_td_errors(self, batch: GoalBatch) -> np.ndarray:
+        """|delta| of each transition of ``batch`` under the learner's networks as they are (no step)."""
+        return self.model.abs_td_errors(batch)
 
     def train(self, n_batches: int, batch_size: int) -> TrainStats:
         stats = self.model.train(gradient_steps=n_batches, batch_size=batch_size)

@@ -23,7 +23,7 @@ from herlab.config import (
 )
 from herlab.env import GoalTask
 from herlab.hgr import HGR_ORIGINAL_GOAL, HGR_WEIGHT_NORMS, HindsightGoalRankingBuffer, pairs_per_episode
-from herlab.per import PrioritizedReplayBuffer
+from herlab.per import NEW_PRIORITIES, PrioritizedReplayBuffer
 from herlab.replay import OVERWRITES, ReplayBuffer
 
 # The largest priority exponent: p^alpha of TD errors up to ~50 stays finite in float64 far beyond it, and past it
@@ -97,6 +97,11 @@ def check_buffer_config(cfg: BufferConfig, k: int, strategy: str) -> None:
         require(0.0 <= cfg.alpha <= MAX_ALPHA, "buffer.alpha", cfg.alpha, ALPHA_RANGE)
         require(0.0 <= cfg.beta0 <= 1.0, "buffer.beta0", cfg.beta0, "a number in [0, 1]")
         require_finite(cfg.eps, "buffer.eps", 0.0, inclusive=False)
+    if isinstance(cfg, PERConfig):
+        require(cfg.new_priority in NEW_PRIORITIES, "buffer.new_priority", cfg.new_priority,
+                f"one of {list(NEW_PRIORITIES)}")
+        require(cfg.alpha != 0 or cfg.new_priority == "max", "buffer.new_priority", cfg.new_priority,
+                "'max' (its default) with buffer.alpha=0: every priority is then 1, whatever a new one starts at")
     if isinstance(cfg, HGRConfig):
         require(0.0 <= cfg.alpha_pair <= MAX_ALPHA, "buffer.alpha_pair", cfg.alpha_pair, ALPHA_RANGE)
         require(0.0 <= cfg.beta0_pair <= 1.0, "buffer.beta0_pair", cfg.beta0_pair, "a number in [0, 1]")

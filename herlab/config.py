@@ -153,6 +153,9 @@ class PERConfig(PrioritizedConfig):
     """Proportional prioritized replay over transitions, with HER relabeling (seed 002)."""
 
     name: str = "per"
+    # the priority a new transition starts with: max, the largest seen (Schaul et al. 2015; seed 002's Figure 2);
+    # td, its own |delta| with the goal it pursued, under the networks that collected it (seed 002, section 6.1)
+    new_priority: str = "max"
 
 
 @dataclass
@@ -381,6 +384,7 @@ ADDED_KEYS = {
     ("algo", "init"): "torch",
     ("buffer", "overwrite"): "oldest",
     ("budget", "final_test_episodes"): 0,
+    ("buffer", "new_priority"): "max",
 }
 
 

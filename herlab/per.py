@@ -1,7 +1,9 @@
 """``buffer=per``: proportional prioritized replay over transitions (Schaul et al. 2015), with HER relabeling.
 
 The HER+PER report (seed 002): transitions are sampled with P(i) = p_i^alpha / sum_k p_k^alpha, p_i = |delta_i| + eps;
-a new transition gets the largest priority seen so far; the IS weight is w_i = (N P(i))^-beta / max_j w_j, where the
+a new transition gets the largest priority seen so far (``buffer.new_priority=max``: Schaul et al.'s algorithm, the
+report's Figure 2) or its own |delta| under the networks that collected it, with the goal it pursued
+(``buffer.new_priority=td``: the report's section 6.1); the IS weight is w_i = (N P(i))^-beta / max_j w_j, where the
 maximum is over the whole buffer (the smallest P, from the min tree); beta goes linearly from beta0 to 1 over the
 run's gradient steps. The sampled transition's goal is then relabeled as in ``her``; the TD error of that relabeled
 transition updates the transition's priority.
@@ -16,6 +18,10 @@ from herlab.replay import Draw, GoalBatch, ReplayBuffer
 from herlab.config import BufferConfig
 from herlab.env import GoalTask
 from herlab.segment_tree import SumMinTree
+
+
+# buffer.new_priority (herlab.config.PERConfig)
+NEW_PRIORITIES = ("max", "td")
 
 
 class AnnealedExponent:
@@ -99,3 +105,15 @@ class PrioritizedReplayBuffer(PrioritizedBuffer):
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
         self.tree.update(batch.episode * self.max_steps + batch.t, self.priorities(td_error) ** self.alpha)
+
+    @property
+    def new_priority_from_td(self) -> bool:
+        """``buffer.new_priority=td``: the trainer gives each new episode's transitions their own |delta|."""
+        return self.cfg.new_priority == "td"
+
+    def set_episode_priorities(self, slot: int, td_error: np.ndarray) -> None:
+        """The stored episode in ``slot`` gets p = |delta| + eps for its transitions, in step order."""
+        if len(td_error) != self.lengths[slot]:
+            raise ValueError(f"{len(td_error)} TD errors for an episode of {self.lengths[slot]} steps")
+        leaves = slot * self.max_steps + np.arange(self.lengths[slot])
+        self.tree.update(leaves, self.priorities(td_error) ** self.alpha)

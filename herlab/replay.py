@@ -69,6 +69,29 @@ class GoalBatch:
     pair: Optional[np.ndarray] = None  # (B,) hgr: index of the sampled (transition, goal) pair, -1 if none
 
 
+def collected_batch(episode: Episode, task: GoalTask) -> GoalBatch:
+    """The episode's L transitions with the goals it was collected with (no relabeling), rewards recomputed as a
+    batch's are; ``episode``, ``t`` and the goal fields index the episode itself, not a buffer slot."""
+    L = episode.length
+    t = np.arange(L)
+    zeros = np.zeros(L, dtype=np.int64)
+    goal, next_achieved = episode.desired_goal, episode.achieved_goal[1:]
+    return GoalBatch(
+        observation=episode.observation[:L],
+        next_observation=episode.observation[1:],
+        goal=goal,
+        action=episode.action.reshape(L, -1),
+        reward=task.compute_reward(next_achieved, goal),
+        done=task.is_terminal(next_achieved, goal),
+        weight=np.ones(L, dtype=np.float32),
+        episode=zeros,
+        t=t,
+        goal_state=t,
+        goal_episode=zeros,
+        relabeled=np.zeros(L, dtype=bool),
+    )
+
+
 @dataclass
 class Draw:
     """What a buffer decided to put in a batch, before any data is gathered."""

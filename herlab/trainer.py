@@ -39,7 +39,7 @@ from tqdm import tqdm
 
 from herlab.algo import ALGOS, GoalAgent, TrainStats, build_agent
 from herlab.buffer import build_buffer
-from herlab.replay import Episode
+from herlab.replay import Episode, collected_batch
 from herlab.config import Config, Seeding
 from herlab.env import GoalTask, make_task
 from herlab.logger import RunLogger, build_logger
@@ -232,9 +232,17 @@ class Trainer:
         start = time.perf_counter()
         train_successes: List[bool] = []
         stats: List[TrainStats] = []
+        td_priorities = getattr(self.buffer, "new_priority_from_td", False)
         for cycle in range(budget.cycles):
-            for episode in collect_episodes(self.train_env, self.agent, self.task, budget.cycle_episodes, True):
+            episodes = collect_episodes(self.train_env, self.agent, self.task, budget.cycle_episodes, True)
+            # buffer.new_priority=td: each transition's |delta| under the networks and normalizer that collected it
+            # (seed 002, section 6.1), so all of the cycle's before the normalizer takes them in
+            if td_priorities:
+                td_errors = [self.agent.abs_td_errors(collected_batch(e, self.task)) for e in episodes]
+            for i, episode in enumerate(episodes):
                 slot = self.buffer.add_episode(episode)
+                if td_priorities:
+                    self.buffer.set_episode_priorities(slot, td_errors[i])
                 self.agent.normalizer.update(episode, self.buffer, slot)
                 self.env_steps += episode.length
                 train_successes.append(episode.success)

@@ -118,6 +118,23 @@ def test_train_step_updates_networks_and_reports_td_errors(algo):
 
 
 @pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+def test_abs_td_errors_are_what_a_step_sends_the_buffer(algo):
+    # buffer.new_priority=td gives new transitions these |delta|: the same as a gradient step computes for a batch
+    agent, buffer = agent_for(algo)
+    rng_state = buffer.rng.bit_generator.state
+    batch = buffer.sample(32)
+    th.manual_seed(0)  # TD3's target smoothing draws noise
+    expected = agent.abs_td_errors(batch)
+    buffer.rng.bit_generator.state = rng_state  # the step draws the same batch
+    th.manual_seed(0)
+    agent.train(n_batches=1, batch_size=32)
+    ((sent_batch, sent),) = buffer.updates
+    np.testing.assert_array_equal(sent_batch.t, batch.t)
+    assert expected.shape == (32,) and (expected > 0).all()
+    np.testing.assert_allclose(sent, expected, rtol=1e-6)
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
 def test_zero_importance_weights_leave_the_critic_unchanged(algo):
     agent, buffer = agent_for(algo)
     buffer.forced_weight = np.zeros(32, dtype=np.float32)

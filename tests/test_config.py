@@ -127,6 +127,8 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
         (["buffer=hgr", "buffer.eps=0"], "buffer.eps=0.0"),
         (["buffer=hgr", "buffer.original_goal=never"], "buffer.original_goal='never'"),
         (["buffer=hgr", "buffer.weight_norm=local"], "buffer.weight_norm='local'"),
+        (["buffer=per", "buffer.new_priority=mean"], "buffer.new_priority='mean'"),
+        (["buffer=per", "buffer.alpha=0", "buffer.new_priority=td"], "buffer.new_priority='td'"),
         (["algo.learning_rate=inf"], "algo.learning_rate=inf"),
         (["algo.learning_rate=0"], "algo.learning_rate=0.0"),
         (["buffer=uniform", "k=8"], "k=8"),

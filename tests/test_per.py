@@ -38,6 +38,56 @@ def test_new_transitions_get_the_maximum_priority():
     np.testing.assert_allclose(buffer.tree[np.arange(4, 8)], 3.0**0.6)
 
 
+def test_an_episode_can_get_its_own_td_errors_as_priorities():
+    buffer = per_buffer(episodes=2)
+    buffer.set_episode_priorities(1, np.array([0.5, -2.0, 0.0, 1.0]))  # |delta| + eps, to the alpha
+    np.testing.assert_allclose(buffer.tree[np.arange(4, 8)], (np.array([0.5, 2.0, 0.0, 1.0]) + 1e-6) ** 0.6)
+    np.testing.assert_allclose(buffer.tree[np.arange(4)], 1.0)  # slot 0 keeps the largest priority seen then
+    with pytest.raises(ValueError, match="3 TD errors for an episode of 4 steps"):
+        buffer.set_episode_priorities(0, np.zeros(3))
+
+
+def new_priority_trainer(new_priority):
+    """A FetchReach trainer whose first epoch collects 2 cycles of 2 episodes and trains nothing, with the
+    normalizer held still, so that each stored transition's |delta| can be computed again afterwards."""
+    from herlab.trainer import Trainer
+
+    from conftest import typed_cfg
+
+    trainer = Trainer(typed_cfg(["buffer=per", f"buffer.new_priority={new_priority}", "budget=tiny",
+                                 "budget.episodes_per_cycle=2", "budget.batches_per_cycle=0", "progress=false"]))
+    calls = []
+    td, update = trainer.agent.abs_td_errors, trainer.agent.normalizer.update
+    trainer.agent.abs_td_errors = lambda batch: calls.append("td") or td(batch)
+    trainer.agent.normalizer.update = lambda *args: calls.append("normalizer")
+    return trainer, calls
+
+
+def test_new_priority_td_gives_each_new_transition_its_own_td_error():
+    from herlab.replay import Episode, collected_batch
+
+    trainer, calls = new_priority_trainer("td")
+    trainer.run_epoch()
+    # each cycle's |delta| are taken under the normalizer that collected the episodes: before it takes them in
+    assert calls == ["td", "td", "normalizer", "normalizer"] * 2
+    buffer, L = trainer.buffer, trainer.buffer.max_steps
+    for slot in range(4):
+        stored = Episode(buffer.observation[slot], buffer.achieved_goal[slot], buffer.desired_goal[slot],
+                         buffer.action[slot], success=False)
+        batch = collected_batch(stored, trainer.task)
+        assert not batch.relabeled.any() and (batch.goal == buffer.desired_goal[slot]).all()  # the pursued goals
+        expected = (trainer.agent.abs_td_errors(batch) + buffer.eps) ** buffer.alpha
+        np.testing.assert_allclose(buffer.tree[slot * L + np.arange(L)], expected, rtol=1e-6)
+        assert not np.allclose(expected, 1.0)  # not the largest priority, which is still the initial 1
+
+
+def test_new_priority_max_is_the_default_and_computes_no_td_error():
+    trainer, calls = new_priority_trainer("max")
+    trainer.run_epoch()
+    assert calls == ["normalizer"] * 4
+    np.testing.assert_allclose(trainer.buffer.tree[np.arange(4 * trainer.buffer.max_steps)], 1.0)
+
+
 def test_sampled_frequencies_match_priorities():
     buffer = per_buffer(episodes=3)
     priorities = np.arange(1, 13, dtype=float)

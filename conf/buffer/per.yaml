@@ -9,3 +9,6 @@ size: 1000000
 alpha: 0.6
 beta0: 0.4
 eps: 1.0e-6
+# a new transition's priority: max, the largest seen (Schaul et al.; the report's Figure 2); td, its own |delta| with
+# the goal it pursued, under the networks that collected it (the report's section 6.1)
+new_priority: max
