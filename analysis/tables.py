@@ -297,8 +297,9 @@ def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) ->
     runs of that env and variant scored by the seed's own measure. ``configs``: each run folder's flat config.
     Columns: env, variant (the reference's, as key=value), seed_value, seed_claim, seed_paraphrase, measure,
     seed_epochs, seed_workers, seed_seeds, runs (herlab's of the cell), seeds (those with a score by the measure),
-    mean, std, epochs, workers, env_steps (herlab's, the most any run had) and fraction (herlab's episodes over the
-    seed's: epochs x workers)."""
+    mean, std, low and high (the lowest and highest of those scores), seed_against (:func:`seed_against_range`),
+    epochs, workers, env_steps (herlab's, the most any run had) and fraction (herlab's episodes over the seed's:
+    epochs x workers)."""
     from analysis.reference import budget_fraction
 
     rows = []
@@ -306,17 +307,32 @@ def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) ->
         runs = reference_runs(table, configs, ref)
         chosen = list(dict.fromkeys(runs.folder))
         finals = run_finals(runs, Final(ref.measure)) if not runs.empty else None
-        summary = summarize_scores(finals.final if finals is not None else [])
+        scores = finite_scores(finals.final if finals is not None else [])
+        summary = summarize_scores(scores)
+        low, high = (float(scores.min()), float(scores.max())) if scores.size else (np.nan, np.nan)
         epochs = int(finals.final_epoch.max()) + 1 if finals is not None else None
         workers = max(int(configs[f].get("budget.workers") or 1) for f in chosen) if chosen else None
         rows.append({"env": ref.env, "variant": ", ".join(f"{k}={v}" for k, v in ref.variant.items()),
                      "seed_value": ref.value, "seed_claim": ref.claim, "seed_paraphrase": ref.paraphrase,
                      "measure": ref.measure, "seed_epochs": ref.epochs, "seed_workers": ref.workers,
                      "seed_seeds": ref.seeds, "runs": len(chosen), "seeds": summary["n"], "mean": summary["mean"],
-                     "std": summary["std"], "epochs": epochs, "workers": workers,
+                     "std": summary["std"], "low": low, "high": high,
+                     "seed_against": seed_against_range(ref.value, scores), "epochs": epochs, "workers": workers,
                      "env_steps": float(runs.env_steps.max()) if chosen else None,
                      "fraction": budget_fraction(ref, epochs, workers) if epochs is not None else None})
     return pd.DataFrame(rows)
+
+
+def seed_against_range(seed_value: Optional[float], scores: np.ndarray) -> Optional[str]:
+    """Where the seed's number lies against herlab's seeds of its cell: "inside" the range of their scores (lowest
+    to highest, ends included), "below" or "above" it; None where the seed gives no number or fewer than two of
+    herlab's seeds have a score (one run spans no range). The seeds give no spread of their own (seed 002 not even
+    its count of runs), so herlab's range over seeds is the spread a cell is judged by."""
+    if _missing(seed_value) or len(scores) < 2:
+        return None
+    if seed_value < scores.min():
+        return "below"
+    return "above" if seed_value > scores.max() else "inside"
 
 
 def reference_runs(table: pd.DataFrame, configs: Dict[str, dict], ref) -> pd.DataFrame:
@@ -358,6 +374,13 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
             return f"— (not in its {r.runs} runs)"
         return _mean_std(r.mean, r.std, r.seeds)
 
+    def against_cell(r):
+        if _missing(r.seed_value) or r.seeds == 0:
+            return "—"
+        if r.seeds == 1:
+            return "— (1 seed: no range)"
+        return f"{r.seed_against} ({r.low:.3f}–{r.high:.3f})"
+
     def budget(epochs, workers, seeds=None):
         if _missing(epochs) and _missing(workers):
             return "—"
@@ -376,6 +399,7 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         "seed's value": [seed_cell(r) for r in frame.itertuples()],
         "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
         "herlab, mean ± sample std": [herlab_cell(r) for r in frame.itertuples()],
+        "seed's value against herlab's seeds (their range)": [against_cell(r) for r in frame.itertuples()],
         "herlab's budget": [budget(r.epochs, r.workers, r.seeds or None) for r in frame.itertuples()],
         "of the seed's budget": ["—" if _missing(f) else f"{f:.0%}" for f in frame.fraction],
     })

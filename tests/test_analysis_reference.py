@@ -100,9 +100,30 @@ def test_a_report_puts_herlab_beside_the_seed_by_the_seeds_measure(tmp_path):
     assert per["mean"] == pytest.approx(0.6) and per.fraction == pytest.approx(4 / 16)  # highest of per-0
     markdown = (out / "reference.md").read_text()
     assert "| 0.315 |" in markdown and "“PER helps”" in markdown and "| 2% |" in markdown
+    assert her.low == pytest.approx(0.3) and her.high == pytest.approx(0.5) and her.seed_against == "inside"
+    assert "| inside (0.300–0.500) |" in markdown  # the seed's 0.315 within herlab's two seeds' 0.3 and 0.5
     readme = (out / "README.md").read_text()
     assert "herlab beside seed 002, Table 1" in readme and f"--reference {reference}" in readme
     assert "dotted line: the seed's budget" in readme  # the figure marks it, and its caption says so
+
+
+@pytest.mark.parametrize("seed_value, scores, expected", [
+    (0.315, [0.3, 0.5, 0.4], "inside"),
+    (0.3, [0.3, 0.5], "inside"),  # the ends belong to the range
+    (0.5, [0.3, 0.5], "inside"),
+    (0.299, [0.3, 0.5], "below"),
+    (0.776, [0.52, 0.58, 0.66], "above"),
+    (0.315, [0.58], None),  # one seed spans no range
+    (0.315, [], None),
+    (None, [0.3, 0.5], None),  # a claim has no number to place
+    (float("nan"), [0.3, 0.5], None),
+])
+def test_the_seeds_value_is_placed_against_the_range_of_herlabs_seeds(seed_value, scores, expected):
+    import numpy as np
+
+    from analysis.tables import seed_against_range
+
+    assert seed_against_range(seed_value, np.array(scores, dtype=float)) == expected
 
 
 def test_a_bad_reference_file_stops_the_report_before_anything_is_written(tmp_path, capsys):
@@ -172,6 +193,8 @@ def test_the_reference_table_says_why_a_cell_has_no_herlab_number(tmp_path):
                                                         "— (not run)"]
     assert list(shown["seed's value"]) == ["0.315", "(reading) PER helps", "“fails”"]
     assert list(shown["of the seed's budget"]) == ["25%", "50%", "—"]
+    # no herlab score for the number's cell, and the others are claims: nothing to place against a range
+    assert list(shown["seed's value against herlab's seeds (their range)"]) == ["—", "—", "—"]
 
 
 def test_a_budget_far_beyond_the_axis_is_named_and_its_star_sits_on_the_right_edge(tmp_path):
