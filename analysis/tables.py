@@ -359,9 +359,13 @@ def reference_marks(table: pd.DataFrame, configs: Dict[str, dict], reference, fr
     return marks
 
 
+AGAINST_COLUMN = "seed's value against herlab's seeds (their range)"
+
+
 def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:
-    """:func:`reference_table` as strings: the seed's value (or claim) and budget beside herlab's, with the share
-    of the seed's budget herlab ran."""
+    """:func:`reference_table` as strings: the seed's value (or claim) and budget beside herlab's, where the
+    seed's number lies against herlab's seeds (a column only where some row has a number), and the share of the
+    seed's budget herlab ran."""
     def seed_cell(r):
         if not _missing(r.seed_value):
             return f"{r.seed_value:.3f}"
@@ -392,17 +396,20 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
             return text
         return text + f", {int(seeds)} seed{'s' if int(seeds) != 1 else ''}"
 
-    return pd.DataFrame({
+    shown = pd.DataFrame({
         "env": [env_names.get(e, e) for e in frame.env],
         "variant": [variant_names.get(v, v) for v in frame.variant],
         "measure": [Final(m).label() for m in frame.measure],
         "seed's value": [seed_cell(r) for r in frame.itertuples()],
         "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
         "herlab, mean ± sample std": [herlab_cell(r) for r in frame.itertuples()],
-        "seed's value against herlab's seeds (their range)": [against_cell(r) for r in frame.itertuples()],
+        AGAINST_COLUMN: [against_cell(r) for r in frame.itertuples()],
         "herlab's budget": [budget(r.epochs, r.workers, r.seeds or None) for r in frame.itertuples()],
         "of the seed's budget": ["—" if _missing(f) else f"{f:.0%}" for f in frame.fraction],
     })
+    if all(_missing(v) for v in frame.seed_value):  # claims only: no number to place against a range
+        shown = shown.drop(columns=AGAINST_COLUMN)
+    return shown
 
 
 def final_success_display(results: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:

@@ -185,6 +185,8 @@ def test_the_seeds_budget_is_placed_on_the_figures_axis_from_herlabs_share_of_it
 
 
 def test_the_reference_table_says_why_a_cell_has_no_herlab_number(tmp_path):
+    import dataclasses
+
     from analysis.tables import reference_display, reference_table
 
     table, configs, reference = reference_report_inputs(tmp_path)
@@ -195,6 +197,9 @@ def test_the_reference_table_says_why_a_cell_has_no_herlab_number(tmp_path):
     assert list(shown["of the seed's budget"]) == ["25%", "50%", "—"]
     # no herlab score for the number's cell, and the others are claims: nothing to place against a range
     assert list(shown["seed's value against herlab's seeds (their range)"]) == ["—", "—", "—"]
+    claims_only = reference_display(reference_table(table, configs, dataclasses.replace(
+        reference, rows=reference.rows[1:])), {}, {})
+    assert "seed's value against herlab's seeds (their range)" not in claims_only.columns
 
 
 def test_a_budget_far_beyond_the_axis_is_named_and_its_star_sits_on_the_right_edge(tmp_path):
