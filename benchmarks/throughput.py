@@ -500,9 +500,14 @@ def interleaved_rates(runs: dict, rounds: int) -> dict:
     return rates
 
 
+def medians(rates: dict) -> dict:
+    """Row -> the median of its rounds' env steps/s (``rates``: :func:`interleaved_rates`)."""
+    return {row: statistics.median(v) for row, v in rates.items()}
+
+
 def interleaved_medians(runs: dict, rounds: int) -> dict:
     """Row -> median env steps/s over the rounds of :func:`interleaved_rates`."""
-    return {row: statistics.median(v) for row, v in interleaved_rates(runs, rounds).items()}
+    return medians(interleaved_rates(runs, rounds))
 
 
 def sb3_ratio(rates: dict) -> None:
@@ -570,7 +575,7 @@ def main() -> None:
           + ("included (native bfloat16)" if native_bfloat16() else "left out: no native bfloat16 on this CPU"))
     names = ["herlab ddpg+her", "sb3 ddpg+her"] if args.ratio else list(whole_runs(epochs, cycles))
     rates = interleaved_rates({name: lambda n=name: isolated(n, epochs, cycles) for name in names}, rounds)
-    median = {row: statistics.median(v) for row, v in rates.items()}
+    median = medians(rates)
 
     print(f"\n## env steps/s, FetchPush, paper schedule, {epochs} epoch(s) x {cycles} cycles, 1 torch thread, "
           f"median of {rounds} round(s)\n")

@@ -119,6 +119,8 @@ class ReplayBuffer:
 
     # Whether a batch's draw depends on the priorities sent back after earlier updates (PER, HGR).
     prioritized = False
+    # Whether the trainer gives each new episode's transitions their own |delta| (PER's buffer.new_priority=td).
+    new_priority_from_td = False
 
     def __init__(
         self,

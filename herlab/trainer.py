@@ -232,7 +232,7 @@ class Trainer:
         start = time.perf_counter()
         train_successes: List[bool] = []
         stats: List[TrainStats] = []
-        td_priorities = getattr(self.buffer, "new_priority_from_td", False)
+        td_priorities = self.buffer.new_priority_from_td
         for cycle in range(budget.cycles):
             episodes = collect_episodes(self.train_env, self.agent, self.task, budget.cycle_episodes, True)
             # buffer.new_priority=td: each transition's |delta| under the networks and normalizer that collected it

@@ -37,9 +37,10 @@ def metrics_rows(metrics: Path) -> List[Dict[str, str]]:
         return list(csv.DictReader(f))
 
 
-def seconds_per_epoch(metrics: Path, recent: int = RECENT_EPOCHS) -> Optional[float]:
-    """The mean wall seconds of the run's last ``recent`` epochs (metrics.csv's cumulative ``wall_s``)."""
-    rows = [row for row in metrics_rows(metrics) if row.get("wall_s")]
+def seconds_per_epoch(metrics: List[Dict[str, str]], recent: int = RECENT_EPOCHS) -> Optional[float]:
+    """The mean wall seconds of the run's last ``recent`` epochs (``metrics``: metrics.csv's rows, whose
+    ``wall_s`` is cumulative)."""
+    rows = [row for row in metrics if row.get("wall_s")]
     if len(rows) < 2:
         return float(rows[0]["wall_s"]) if rows else None
     window = rows[-(recent + 1):]
@@ -63,9 +64,9 @@ def run_rows(campaign: Path) -> List[Dict[str, object]]:
     for info_path in sorted(campaign.rglob("run.json")):
         info = json.loads(info_path.read_text())
         done, planned = int(info.get("epochs_completed") or 0), int(info.get("epochs") or 0)
-        speed = seconds_per_epoch(info_path.parent / "metrics.csv")
-        left = None if speed is None or info.get("status") == "completed" else (planned - done) * speed
         metrics = metrics_rows(info_path.parent / "metrics.csv")
+        speed = seconds_per_epoch(metrics)
+        left = None if speed is None or info.get("status") == "completed" else (planned - done) * speed
         final_test = info.get("final_test") or {}
         rows.append({"run": str(info_path.parent.relative_to(campaign)), "status": info.get("status"),
                      "done": done, "planned": planned, "cpu": "; ".join(cpus(info)), "s_per_epoch": speed,
