@@ -69,29 +69,6 @@ class GoalBatch:
     pair: Optional[np.ndarray] = None  # (B,) hgr: index of the sampled (transition, goal) pair, -1 if none
 
 
-def collected_batch(episode: Episode, task: GoalTask) -> GoalBatch:
-    """The episode's L transitions with the goals it was collected with (no relabeling), rewards recomputed as a
-    batch's are; ``episode``, ``t`` and the goal fields index the episode itself, not a buffer slot."""
-    L = episode.length
-    t = np.arange(L)
-    zeros = np.zeros(L, dtype=np.int64)
-    goal, next_achieved = episode.desired_goal, episode.achieved_goal[1:]
-    return GoalBatch(
-        observation=episode.observation[:L],
-        next_observation=episode.observation[1:],
-        goal=goal,
-        action=episode.action.reshape(L, -1),
-        reward=task.compute_reward(next_achieved, goal),
-        done=task.is_terminal(next_achieved, goal),
-        weight=np.ones(L, dtype=np.float32),
-        episode=zeros,
-        t=t,
-        goal_state=t,
-        goal_episode=zeros,
-        relabeled=np.zeros(L, dtype=bool),
-    )
-
-
 @dataclass
 class Draw:
     """What a buffer decided to put in a batch, before any data is gathered."""
@@ -103,6 +80,48 @@ class Draw:
     goal_state: np.ndarray
     weight: np.ndarray
     pair: Optional[np.ndarray] = None
+
+
+def drawn_goals(desired_goal, achieved_goal, ep, t, relabeled, goal_episode, goal_state) -> np.ndarray:
+    """The goal of each drawn transition: its desired goal, or for a relabeled one the achieved goal of the state
+    its strategy chose (arrays episode-major, as the buffer stores them)."""
+    goal = desired_goal[ep, t]
+    goal[relabeled] = achieved_goal[goal_episode[relabeled], goal_state[relabeled]]
+    return goal
+
+
+def gathered_batch(d: Draw, observation: np.ndarray, achieved_goal: np.ndarray, desired_goal: np.ndarray,
+                   action: np.ndarray, task: GoalTask) -> GoalBatch:
+    """The transitions ``d`` drew from episode-major arrays (slot, step, ...) with their goals, r(m(s_{t+1}), g)
+    recomputed."""
+    goal = drawn_goals(desired_goal, achieved_goal, d.episode, d.t, d.relabeled, d.goal_episode, d.goal_state)
+    next_achieved = achieved_goal[d.episode, d.t + 1]
+    return GoalBatch(
+        observation=observation[d.episode, d.t],
+        next_observation=observation[d.episode, d.t + 1],
+        goal=goal,
+        action=action[d.episode, d.t],
+        reward=task.compute_reward(next_achieved, goal),
+        done=task.is_terminal(next_achieved, goal),
+        weight=d.weight,
+        episode=d.episode,
+        t=d.t,
+        goal_state=d.goal_state,
+        goal_episode=d.goal_episode,
+        relabeled=d.relabeled,
+        pair=d.pair,
+    )
+
+
+def collected_batch(episode: Episode, task: GoalTask) -> GoalBatch:
+    """The episode's L transitions with the goals it was collected with (no relabeling), rewards recomputed as a
+    batch's are; ``episode``, ``t`` and the goal fields index the episode itself, not a buffer slot."""
+    L = episode.length
+    t, zeros = np.arange(L), np.zeros(L, dtype=np.int64)
+    kept = Draw(zeros, t, np.zeros(L, dtype=bool), zeros, t, weight=np.ones(L, dtype=np.float32))
+    # the episode as a buffer of one slot, so that its batch is gathered as a sampled one is
+    return gathered_batch(kept, episode.observation[None], episode.achieved_goal[None], episode.desired_goal[None],
+                          episode.action.reshape(1, L, -1), task)
 
 
 class ReplayBuffer:
@@ -211,33 +230,10 @@ class ReplayBuffer:
         relabeled, goal_episode, goal_state = self.relabel(ep, t)
         return Draw(ep, t, relabeled, goal_episode, goal_state, weight=np.ones(n, dtype=np.float32))
 
-    def goals(self, ep, t, relabeled, goal_episode, goal_state) -> np.ndarray:
-        """The goal of each drawn transition: its desired goal, or for a relabeled one the achieved goal of the state
-        its strategy chose."""
-        goal = self.desired_goal[ep, t]
-        goal[relabeled] = self.achieved_goal[goal_episode[relabeled], goal_state[relabeled]]
-        return goal
-
     def sample(self, batch_size: int) -> GoalBatch:
         """A minibatch of ``batch_size`` transitions, goals relabeled and rewards recomputed."""
-        d = self.draw(batch_size)
-        goal = self.goals(d.episode, d.t, d.relabeled, d.goal_episode, d.goal_state)
-        next_achieved = self.achieved_goal[d.episode, d.t + 1]
-        return GoalBatch(
-            observation=self.observation[d.episode, d.t],
-            next_observation=self.observation[d.episode, d.t + 1],
-            goal=goal,
-            action=self.action[d.episode, d.t],
-            reward=self.task.compute_reward(next_achieved, goal),
-            done=self.task.is_terminal(next_achieved, goal),
-            weight=d.weight,
-            episode=d.episode,
-            t=d.t,
-            goal_state=d.goal_state,
-            goal_episode=d.goal_episode,
-            relabeled=d.relabeled,
-            pair=d.pair,
-        )
+        return gathered_batch(self.draw(batch_size), self.observation, self.achieved_goal, self.desired_goal,
+                              self.action, self.task)
 
     def relabeled_sample(self, slot: int, n: int):
         """``n`` transitions of the episode in ``slot``, drawn uniformly with replacement and relabeled as a batch
@@ -245,7 +241,8 @@ class ReplayBuffer:
         ep = np.full(n, slot, dtype=np.int64)
         t = self.rng.integers(0, self.lengths[slot], size=n)
         relabeled, goal_episode, goal_state = self.relabel(ep, t)
-        return self.observation[ep, t], self.goals(ep, t, relabeled, goal_episode, goal_state)
+        goal = drawn_goals(self.desired_goal, self.achieved_goal, ep, t, relabeled, goal_episode, goal_state)
+        return self.observation[ep, t], goal
 
     def update_priorities(self, batch: GoalBatch, td_error: np.ndarray) -> None:
         """Receive |TD error| of a sampled batch after a gradient step; uniform replay ignores it."""
