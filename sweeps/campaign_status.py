@@ -1,16 +1,18 @@
 """What a campaign folder's runs have done and what they still cost, as the Markdown table results/STATUS.md keeps.
 
-    python sweeps/campaign_status.py CAMPAIGN_FOLDER [--queue sweeps/campaign.txt]
+    python sweeps/campaign_status.py CAMPAIGN_FOLDER [--queue sweeps/campaign.txt [--speeds-from RUNS::SWEEP_DIR]]
     python sweeps/campaign_status.py results/PRESET/runs --results
 
 One row per run folder (a run.json under CAMPAIGN_FOLDER): its status, epochs done of its budget, the CPU of each
 of its segments (run.json: where it started and each resume), the seconds per epoch of its last 10 epochs and what
-its remaining epochs cost at that speed. With --queue, the queue's lines that no run folder answers yet are counted
-as queued runs: a folder answers a line when it lies in the line's hydra.sweep.dir and every key=value of its name
-is one of the line's overrides (a run folder whose name was cut to a hash answers none). With --results, the
-completed runs' results instead, as a results/<preset>/README.md lists them: the final policy's test, the last 5
-evaluations, the mean of the last 10% (analysis' default final success), the wall time, CPU and commit. It only
-reads: nothing is written.
+its remaining epochs cost at that speed. With --queue, also a row per queue line that no run folder answers yet (a
+folder answers a line when it lies in the line's hydra.sweep.dir and every key=value of its name is one of the
+line's overrides; a run folder whose name was cut to a hash answers none), costed at the mean speed of its arm's
+runs (the same line but the seed) in the folder and in each --speeds-from folder (committed runs, standing for
+runs of SWEEP_DIR), and a last row with the lane time all of it still takes. With --results, the completed runs'
+results instead, as a results/<preset>/README.md lists them: the final policy's test, the last 5 evaluations, the
+mean of the last 10% (analysis' default final success), the wall time, CPU and commit. It only reads: nothing is
+written.
 """
 
 from __future__ import annotations
@@ -21,10 +23,15 @@ import json
 import shlex
 import sys
 from pathlib import Path, PurePosixPath
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Sequence
+
+from omegaconf import OmegaConf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from analysis.stats import final_score  # noqa: E402
+from herlab.config import run_name  # noqa: E402
+
+CONF = Path(__file__).resolve().parent.parent / "conf"
 
 RECENT_EPOCHS = 10  # the speed a run's remaining epochs are costed at: its last ones, on the machine it is on now
 
@@ -93,26 +100,63 @@ def answers(run: str, line: Dict[str, str]) -> bool:
     return all(len(pair) == 2 and line.get(pair[0].lstrip("+")) == pair[1] for pair in pairs)
 
 
-def queued_lines(queue: Path, rows: List[Dict[str, object]]) -> int:
-    """The queue's lines (one run each) that no run folder answers: the runs that have not started."""
+def queued_lines(queue: Path, rows: List[Dict[str, object]]) -> List[Dict[str, str]]:
+    """The overrides of the queue's lines (one run each) that no run folder answers: the runs not started."""
     lines = [overrides(line) for line in queue.read_text().splitlines() if line.strip() and not line.startswith("#")]
-    return sum(not any(answers(str(r["run"]), line) for r in rows) for line in lines)
+    return [line for line in lines if not any(answers(str(r["run"]), line) for r in rows)]
+
+
+def folder_name(line: Dict[str, str]) -> str:
+    """The run folder a line's run will have: its sweep dir, then herlab's run name of its overrides (sorted, as
+    Hydra's override_dirname, less hydra's keys and the exclude_keys the line gives or conf/config.yaml's)."""
+    given = line.get("hydra.job.config.override_dirname.exclude_keys")
+    excluded = given.strip("[]").split(",") if given is not None else list(
+        OmegaConf.load(CONF / "config.yaml").hydra.job.config.override_dirname.exclude_keys)
+    pairs = sorted(f"{key}={value}" for key, value in line.items()
+                   if not key.startswith("hydra.") and key not in excluded)
+    return f"{line.get('hydra.sweep.dir', '.')}/{run_name(','.join(pairs), line.get('seed', '?'))}"
+
+
+def arm_seconds_per_epoch(line: Dict[str, str], rows: List[Dict[str, object]]) -> Optional[float]:
+    """What an epoch of a queued line is expected to cost: the mean, over the runs of its arm (the same sweep dir
+    and run name but the seed), of their seconds per epoch over all their epochs so far."""
+    arm = folder_name(line).rsplit(",seed=", 1)[0]
+    speeds = [float(r["wall_s"]) / int(r["done"]) for r in rows
+              if r["wall_s"] and int(r["done"]) > 0 and str(r["run"]).rsplit(",seed=", 1)[0] == arm]
+    return sum(speeds) / len(speeds) if speeds else None
+
+
+def runs(n: int) -> str:
+    return f"{n} run" if n == 1 else f"{n} runs"
 
 
 def hours(seconds: Optional[float]) -> str:
     return "—" if seconds is None else f"{seconds / 3600:.1f} h"
 
 
-def table(rows: List[Dict[str, object]], queued: int = 0) -> str:
-    out = ["| run | status | epochs | CPU | s per epoch (last 10) | left at that speed | final test |",
-           "| --- | --- | ---: | --- | ---: | ---: | ---: |"]
+def table(rows: List[Dict[str, object]], queued: Sequence[Dict[str, str]] = (),
+          speed_rows: Sequence[Dict[str, object]] = ()) -> str:
+    """One row per run folder, then one per queued line (costed at its arm's speed in ``rows`` and ``speed_rows``),
+    then what all of it costs."""
+    out = ["| run | status | epochs | CPU | s per epoch (last 10; queued: its arm's mean) | left at that speed | "
+           "final test |", "| --- | --- | ---: | --- | ---: | ---: | ---: |"]
+    left = [r["left_s"] for r in rows if r["status"] != "completed"]
     for r in rows:
         speed = "—" if r["s_per_epoch"] is None else f"{r['s_per_epoch']:.0f}"
         final = "—" if r["final_test"] is None else f"{r['final_test']:.2f}"
         out.append(f"| {r['run']} | {r['status']} | {r['done']} of {r['planned']} | {r['cpu']} | {speed} | "
                    f"{hours(r['left_s'])} | {final} |")
-    if queued:
-        out.append(f"| {queued} more queued | not started | | | | | |")
+    for line in queued:
+        epochs = int(line["budget.epochs"]) if "budget.epochs" in line else None
+        speed = arm_seconds_per_epoch(line, [*rows, *speed_rows])
+        cost = None if speed is None or epochs is None else speed * epochs
+        left.append(cost)
+        out.append(f"| {folder_name(line)} | queued | 0 of {epochs or '—'} | — | "
+                   f"{'—' if speed is None else f'{speed:.0f}'} | {hours(cost)} | — |")
+    if left:
+        known = [s for s in left if s is not None]
+        unknown = f" and {runs(len(left) - len(known))} without a speed" if len(known) < len(left) else ""
+        out.append(f"| all that is left: {runs(len(left))} | | | | | {hours(sum(known))} of lane time{unknown} | |")
     return "\n".join(out)
 
 
@@ -138,6 +182,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("campaign", type=Path, help="the folder the lanes run in")
     parser.add_argument("--queue", type=Path, help="the queue the lanes take their lines from")
     parser.add_argument("--results", action="store_true", help="the completed runs' results instead")
+    parser.add_argument("--speeds-from", action="append", default=[], metavar="FOLDER::SWEEP_DIR",
+                        help="more runs whose speeds cost the queued lines: FOLDER's runs (e.g. the committed "
+                             "results/PRESET/runs) stand for runs of the queue's hydra.sweep.dir SWEEP_DIR")
     args = parser.parse_args(argv)
     if not args.campaign.is_dir():
         print(f"campaign_status: {args.campaign} is not a folder", file=sys.stderr)
@@ -146,7 +193,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     if args.results:
         print(results_table(rows))
         return 0
-    print(table(rows, queued_lines(args.queue, rows) if args.queue else 0))
+    speed_rows = []
+    for given in args.speeds_from:
+        folder, _, sweep_dir = given.partition("::")
+        if not Path(folder).is_dir() or not sweep_dir:
+            print(f"campaign_status: --speeds-from {given!r}: expected FOLDER::SWEEP_DIR with FOLDER a folder",
+                  file=sys.stderr)
+            return 2
+        speed_rows += [{**row, "run": f"{sweep_dir}/{row['run']}"} for row in run_rows(Path(folder))]
+    # a run both here and among the committed ones counts once
+    speed_rows = [row for row in speed_rows if row["run"] not in {r["run"] for r in rows}]
+    print(table(rows, queued_lines(args.queue, rows) if args.queue else (), speed_rows))
     return 0
 
 

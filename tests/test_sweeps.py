@@ -370,7 +370,8 @@ def test_collect_copies_run_folders_without_checkpoints_and_prints_each_status(t
 def test_campaign_status_tabulates_epochs_cpus_speed_and_what_is_left(tmp_path):
     import subprocess
 
-    run = tmp_path / "per_vs_her_200" / "seed=0"
+    campaign = tmp_path / "campaign"
+    run = campaign / "per_vs_her_200" / "seed=0"
     run.mkdir(parents=True)
     info = {"status": "running", "epochs": 200, "epochs_completed": 21, "cpu": "AMD EPYC (family 25, model 1)",
             "cpu_capability": "AVX2", "resumed": [{"cpu": "Intel Xeon (family 6, model 143)", "cpu_capability": "AVX512"}]}
@@ -378,23 +379,40 @@ def test_campaign_status_tabulates_epochs_cpus_speed_and_what_is_left(tmp_path):
     # 21 epochs of 40 s each after a first one of 100 s: the last 10 cost 40 s each
     walls = [100.0 + 40.0 * i for i in range(21)]
     (run / "metrics.csv").write_text("epoch,wall_s\n" + "".join(f"{i},{w}\n" for i, w in enumerate(walls)))
-    # a committed run whose line has left the queue: the queue's other lines are still all queued
-    done = tmp_path / "per_vs_her_200" / "buffer=her,seed=1"
+    # a completed run of the her arm (50 s an epoch over its 200) and a committed one of it elsewhere (30 s)
+    done = campaign / "per_vs_her_200" / "buffer=her,seed=1"
     done.mkdir()
     (done / "run.json").write_text(json.dumps({"status": "completed", "epochs": 200, "epochs_completed": 200}))
+    (done / "metrics.csv").write_text("epoch,wall_s\n" + "".join(f"{i},{50.0 * (i + 1)}\n" for i in range(200)))
+    committed = tmp_path / "results" / "runs" / "buffer=her,seed=3"
+    committed.mkdir(parents=True)
+    (committed / "run.json").write_text(json.dumps({"status": "completed", "epochs": 200, "epochs_completed": 200}))
+    (committed / "metrics.csv").write_text("epoch,wall_s\n" + "".join(f"{i},{30.0 * (i + 1)}\n" for i in range(200)))
     queue = tmp_path / "queue.txt"
-    command = ("python -m herlab +sweep=per_vs_her buffer={} seed={} "
-               "'hydra.job.config.override_dirname.exclude_keys=[seed]' hydra.sweep.dir={}\n")
+    command = ("python -m herlab +sweep=per_vs_her buffer={} seed={} budget.epochs=200 "
+               "'hydra.job.config.override_dirname.exclude_keys=[seed,sweep,budget.epochs]' hydra.sweep.dir={}\n")
     queue.write_text("# comment\n" + command.format("per", 0, "per_vs_her_200")  # answered by seed=0's folder
-                     + command.format("her", 2, "per_vs_her_200") + command.format("her", 1, "elsewhere"))
-    out = subprocess.run([sys.executable, str(REPO / "sweeps" / "campaign_status.py"), str(tmp_path), "--queue",
-                          str(queue)], capture_output=True, text=True, check=True).stdout
+                     + command.format("her", 2, "per_vs_her_200") + command.format("per", 1, "elsewhere"))
+    status = [sys.executable, str(REPO / "sweeps" / "campaign_status.py"), str(campaign),
+              "--queue", str(queue)]
+    out = subprocess.run(status, capture_output=True, text=True, check=True).stdout
     (row,) = [line for line in out.splitlines() if "seed=0" in line]
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert cells[:3] == ["per_vs_her_200/seed=0", "running", "21 of 200"]
     assert cells[3] == "AMD EPYC (family 25, model 1), AVX2; Intel Xeon (family 6, model 143), AVX512"
     assert cells[4] == "40" and cells[5] == f"{179 * 40 / 3600:.1f} h"
-    assert "| 2 more queued |" in out
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.strip("|").split("|")] for line in out.splitlines()}
+    # a queued line costs its budget at its arm's mean speed; one with no run of its arm has no cost
+    assert rows["per_vs_her_200/buffer=her,seed=2"][1:6] == ["queued", "0 of 200", "—", "50", f"{200 * 50 / 3600:.1f} h"]
+    assert rows["elsewhere/buffer=per,seed=1"][4:6] == ["—", "—"]
+    total = f"{(179 * 40 + 200 * 50) / 3600:.1f} h of lane time and 1 run without a speed"
+    assert rows["all that is left: 3 runs"][5] == total
+    # the committed runs' speeds count too: the her arm's mean is (50 + 30) / 2
+    more = subprocess.run(status + ["--speeds-from", f"{committed.parent}::per_vs_her_200"], capture_output=True,
+                          text=True, check=True).stdout
+    assert "| per_vs_her_200/buffer=her,seed=2 | queued | 0 of 200 | — | 40 |" in more
+    bad = subprocess.run(status + ["--speeds-from", str(committed.parent)], capture_output=True, text=True)
+    assert bad.returncode == 2 and "FOLDER::SWEEP_DIR" in bad.stderr
 
 
 def test_campaign_status_results_lists_the_completed_runs_as_a_results_readme_does(tmp_path):
