@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Copies a campaign's finished run folders into results/PRESET/runs, without what is too big or too local to commit
-# (checkpoint.pt, run.lock, herlab.log), and prints each run's status and final success, so that nothing is copied
-# unseen. SRC::NAME copies one run folder under another name (a run that serves two presets, e.g. her_vs_ddpg's
+# (checkpoint.pt, run.lock, herlab.log), and prints each run's status, final success (its last evaluation) and,
+# where it has one, its final test (the final policy's own test episodes), so that nothing is copied unseen. SRC::NAME copies one run folder under another name (a run that serves two presets, e.g. her_vs_ddpg's
 # Push her arm as strategies' `future`).
 #   usage: sweeps/collect.sh results/PRESET SWEEP_DIR... [-- SRC_RUN_DIR::NAME ...]
 set -euo pipefail
@@ -21,7 +21,7 @@ copy() {  # copy RUN_DIR NAME
   rm -rf "${dest:?}/$2"
   cp -r "$1" "$dest/$2"
   rm -f "$dest/$2/checkpoint.pt" "$dest/$2/run.lock" "$dest/$2/herlab.log"
-  python3 -c 'import json, sys; i = json.load(open(sys.argv[1])); print("%s: %s, %s epochs, final success %s" % (sys.argv[2], i["status"], i.get("epochs_completed"), i.get("final_success_rate")))' \
+  python3 -c 'import json, sys; i = json.load(open(sys.argv[1])); t = i.get("final_test"); print("%s: %s, %s epochs, final success %s%s" % (sys.argv[2], i["status"], i.get("epochs_completed"), i.get("final_success_rate"), "" if not t else ", final test %s over %s episodes" % (t.get("success_rate"), t.get("episodes"))))' \
     "$dest/$2/run.json" "$2"
 }
 

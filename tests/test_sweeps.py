@@ -346,7 +346,9 @@ def test_collect_copies_run_folders_without_checkpoints_and_prints_each_status(t
             (path / name).write_text("x")
         return path
 
-    run_folder(tmp_path / "sweep" / "buffer=her,seed=0", "completed", 0.5)
+    tested = run_folder(tmp_path / "sweep" / "buffer=her,seed=0", "completed", 0.5)
+    info = json.loads((tested / "run.json").read_text())
+    (tested / "run.json").write_text(json.dumps({**info, "final_test": {"episodes": 50, "success_rate": 0.58}}))
     run_folder(tmp_path / "sweep" / "buffer=her,seed=1", "interrupted", None)
     other = run_folder(tmp_path / "elsewhere" / "buffer=her,seed=0", "completed", 0.25)
     collect = [str(REPO / "sweeps" / "collect.sh"), str(tmp_path / "results" / "p")]
@@ -354,7 +356,7 @@ def test_collect_copies_run_folders_without_checkpoints_and_prints_each_status(t
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert result.stdout.splitlines() == [
-        "buffer=her,seed=0: completed, 3 epochs, final success 0.5",
+        "buffer=her,seed=0: completed, 3 epochs, final success 0.5, final test 0.58 over 50 episodes",
         "buffer=her,seed=1: interrupted, 3 epochs, final success None",
         "strategy=future,seed=0: completed, 3 epochs, final success 0.25"]
     runs = tmp_path / "results" / "p" / "runs"
