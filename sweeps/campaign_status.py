@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import re
 import shlex
 import sys
 from pathlib import Path, PurePosixPath
@@ -106,23 +107,31 @@ def queued_lines(queue: Path, rows: List[Dict[str, object]]) -> List[Dict[str, s
     return [line for line in lines if not any(answers(str(r["run"]), line) for r in rows)]
 
 
-def folder_name(line: Dict[str, str]) -> str:
+def default_exclude_keys() -> List[str]:
+    """The keys herlab leaves out of run folder names when a line gives none (conf/config.yaml)."""
+    return list(OmegaConf.load(CONF / "config.yaml").hydra.job.config.override_dirname.exclude_keys)
+
+
+def folder_name(line: Dict[str, str], default_excluded: Sequence[str] = ()) -> str:
     """The run folder a line's run will have: its sweep dir, then herlab's run name of its overrides (sorted, as
-    Hydra's override_dirname, less hydra's keys and the exclude_keys the line gives or conf/config.yaml's)."""
+    Hydra's override_dirname, less hydra's keys and the exclude_keys the line gives, else ``default_excluded``)."""
     given = line.get("hydra.job.config.override_dirname.exclude_keys")
-    excluded = given.strip("[]").split(",") if given is not None else list(
-        OmegaConf.load(CONF / "config.yaml").hydra.job.config.override_dirname.exclude_keys)
+    excluded = given.strip("[]").split(",") if given is not None else default_excluded
     pairs = sorted(f"{key}={value}" for key, value in line.items()
                    if not key.startswith("hydra.") and key not in excluded)
     return f"{line.get('hydra.sweep.dir', '.')}/{run_name(','.join(pairs), line.get('seed', '?'))}"
 
 
-def arm_seconds_per_epoch(line: Dict[str, str], rows: List[Dict[str, object]]) -> Optional[float]:
-    """What an epoch of a queued line is expected to cost: the mean, over the runs of its arm (the same sweep dir
-    and run name but the seed), of their seconds per epoch over all their epochs so far."""
-    arm = folder_name(line).rsplit(",seed=", 1)[0]
+def arm(run: str) -> str:
+    """A run folder's path less the seed that :func:`herlab.config.run_name` puts last in its name."""
+    return re.sub(r"(^|,|/)seed=[^,/]*$", r"\1", run)
+
+
+def arm_seconds_per_epoch(folder: str, rows: Sequence[Dict[str, object]]) -> Optional[float]:
+    """What an epoch of the queued run ``folder`` is expected to cost: the mean, over the runs of its arm (the same
+    path but the seed), of their seconds per epoch over all their epochs so far."""
     speeds = [float(r["wall_s"]) / int(r["done"]) for r in rows
-              if r["wall_s"] and int(r["done"]) > 0 and str(r["run"]).rsplit(",seed=", 1)[0] == arm]
+              if r["wall_s"] and int(r["done"]) > 0 and arm(str(r["run"])) == arm(folder)]
     return sum(speeds) / len(speeds) if speeds else None
 
 
@@ -146,12 +155,14 @@ def table(rows: List[Dict[str, object]], queued: Sequence[Dict[str, str]] = (),
         final = "—" if r["final_test"] is None else f"{r['final_test']:.2f}"
         out.append(f"| {r['run']} | {r['status']} | {r['done']} of {r['planned']} | {r['cpu']} | {speed} | "
                    f"{hours(r['left_s'])} | {final} |")
+    default_excluded = default_exclude_keys() if queued else []
     for line in queued:
+        folder = folder_name(line, default_excluded)
         epochs = int(line["budget.epochs"]) if "budget.epochs" in line else None
-        speed = arm_seconds_per_epoch(line, [*rows, *speed_rows])
+        speed = arm_seconds_per_epoch(folder, [*rows, *speed_rows])
         cost = None if speed is None or epochs is None else speed * epochs
         left.append(cost)
-        out.append(f"| {folder_name(line)} | queued | 0 of {epochs or '—'} | — | "
+        out.append(f"| {folder} | queued | 0 of {epochs or '—'} | — | "
                    f"{'—' if speed is None else f'{speed:.0f}'} | {hours(cost)} | — |")
     if left:
         known = [s for s in left if s is not None]
@@ -202,7 +213,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             return 2
         speed_rows += [{**row, "run": f"{sweep_dir}/{row['run']}"} for row in run_rows(Path(folder))]
     # a run both here and among the committed ones counts once
-    speed_rows = [row for row in speed_rows if row["run"] not in {r["run"] for r in rows}]
+    here = {r["run"] for r in rows}
+    speed_rows = [row for row in speed_rows if row["run"] not in here]
     print(table(rows, queued_lines(args.queue, rows) if args.queue else (), speed_rows))
     return 0
 

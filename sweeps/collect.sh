@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Copies a campaign's finished run folders into results/PRESET/runs, without what is too big or too local to commit
 # (checkpoint.pt, run.lock, herlab.log), and prints each run's status, final success (its last evaluation) and,
-# where it has one, its final test (the final policy's own test episodes), so that nothing is copied unseen. SRC::NAME copies one run folder under another name (a run that serves two presets, e.g. her_vs_ddpg's
-# Push her arm as strategies' `future`).
+# where it has one, its final test (the final policy's own test episodes), so that nothing is copied unseen.
+# SRC::NAME copies one run folder under another name (a run that serves two presets, e.g. her_vs_ddpg's Push her
+# arm as strategies' `future`).
 #   usage: sweeps/collect.sh results/PRESET SWEEP_DIR... [-- SRC_RUN_DIR::NAME ...]
 set -euo pipefail
 if [ "$#" -lt 2 ]; then
