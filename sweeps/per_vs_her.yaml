@@ -4,7 +4,7 @@
 # Source: the HER+PER report (seed 002), Table 1 and section 5.3.
 # Precision: float32 (algo.precision's default).
 # Run: python -m herlab +sweep=per_vs_her
-# Budget: seed 002's, one worker (conf/preset_task/per_vs_her.yaml on budget=paper): 200 epochs of 50 cycles x (2 roll-outs of 50 steps, 40 batches).
+# Budget: seed 002's, one worker (conf/preset_task/per_vs_her.yaml on budget=paper): 200 epochs of 50 cycles x 2 roll-outs of 50 steps (and budget=paper's 40 batches: the seed gives none).
 defaults:
   - override /budget: paper
 

@@ -1,5 +1,5 @@
 # Seed 002's Table 1, as the report gives it (section 5.4): "The model was evaluated for 50 episodes with 50
-# timestamps per episodes", after 200 epochs of 50 cycles x 2 roll-outs (section 4), one worker, on the gym v1
+# timestamps per episodes", after 200 epochs of 50 cycles x 2 roll-outs (section 6.1), one worker, on the gym v1
 # tasks (herlab runs gymnasium-robotics' v4: the same 5 cm threshold, MuJoCo bindings and simulator version differ).
 # The seed does not say how many runs each cell averages.
 source: seed 002 (the HER+PER report), Table 1
