@@ -284,7 +284,12 @@ COMMITTED_RUNS = {json.loads(p.read_text())["config_hash"]: p.parent.relative_to
                   for p in sorted((REPO / "results").glob("*/runs/*/run.json"))}
 
 
-@pytest.mark.parametrize("line", CAMPAIGN, ids=lambda line: line.split(" budget.epochs")[0].split("+sweep=")[1])
+# between campaigns the queue is empty, and this test has nothing to check: it says so instead of pytest's
+# "got empty parameter set"
+QUEUED = CAMPAIGN or [pytest.param("", marks=pytest.mark.skip(reason="sweeps/campaign.txt queues no line"))]
+
+
+@pytest.mark.parametrize("line", QUEUED, ids=lambda line: line.split(" budget.epochs")[0].split("+sweep=")[-1])
 def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line):
     import shlex
 

@@ -1,0 +1,8 @@
+- env=fetch_slide
+- buffer=per
+- seeding=independent
+- seed=2
+- +sweep=per_vs_her
+- budget.epochs=200
+- progress=False
+- torch_threads=1
