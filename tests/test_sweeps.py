@@ -284,13 +284,16 @@ COMMITTED_RUNS = {json.loads(p.read_text())["config_hash"]: p.parent.relative_to
                   for p in sorted((REPO / "results").glob("*/runs/*/run.json"))}
 
 
-# between campaigns the queue is empty, and this test has nothing to check: it says so instead of pytest's
-# "got empty parameter set"
-QUEUED = CAMPAIGN or [pytest.param("", marks=pytest.mark.skip(reason="sweeps/campaign.txt queues no line"))]
+# a Table 1 line as the last campaign queued it (results/per_vs_her_200/README.md), with its seed left open
+TABLE_1_LINE = ("python -m herlab +sweep=per_vs_her env=fetch_slide buffer=her seeding=shared seed={seed} "
+                "budget.epochs=200 progress=false torch_threads=1 'hydra.job.config.override_dirname.exclude_keys="
+                "[seed,sweep,budget.epochs,progress,torch_threads,checkpoint,vector_env,restart,logger,device,"
+                "objective_epochs]' hydra.sweep.dir=per_vs_her_200")
 
 
-@pytest.mark.parametrize("line", QUEUED, ids=lambda line: line.split(" budget.epochs")[0].split("+sweep=")[-1])
-def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line):
+def check_campaign_line(line: str) -> None:
+    """Asserts that one line of sweeps/campaign.txt is one valid run, named like the committed runs and not one of
+    them."""
     import shlex
 
     from herlab.callbacks import check_job, sweep_jobs
@@ -315,6 +318,20 @@ def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(line)
     # her and per arms; noise_algo's DDPG with Gaussian noise is per_vs_her's FetchSlide HER): collect.sh copies it
     same = COMMITTED_RUNS.get(config_hash(typed_cfg(jobs[0])))
     assert same is None, f"this line's run is committed already: {same} (copy it with sweeps/collect.sh -- SRC::NAME)"
+
+
+def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones():
+    # between campaigns the queue is empty; the check itself is exercised by the test below either way
+    for line in CAMPAIGN:
+        check_campaign_line(line)
+
+
+def test_the_campaign_check_takes_a_new_run_and_refuses_a_committed_one():
+    check_campaign_line(TABLE_1_LINE.format(seed=3))
+    with pytest.raises(AssertionError, match="committed already: results/per_vs_her_200/runs/"):
+        check_campaign_line(TABLE_1_LINE.format(seed=0))
+    with pytest.raises(AssertionError):
+        check_campaign_line(TABLE_1_LINE.format(seed=3).replace(" torch_threads=1", ""))
 
 
 def test_two_lanes_run_each_queued_command_once_and_log_its_exit_status(tmp_path):
