@@ -472,9 +472,10 @@ class GoalAgent:
 
 
 def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, exploration: Exploration, seed: int,
-                device: str = "cpu") -> GoalAgent:
+                device: str = "cpu", workers: int = 1) -> GoalAgent:
     """Build the SB3 learner for ``task`` around ``buffer`` (herlab drives collection, so SB3 gets no env); its
-    networks, optimizers and batches on ``device`` (``auto``: CUDA when torch sees one)."""
+    networks, optimizers and batches on ``device`` (``auto``: CUDA when torch sees one); its normalizer averages
+    the statistics of ``workers`` emulated workers (:class:`~herlab.normalizer.Normalizer`)."""
     spec = ALGOS[cfg.name]
     model = spec.learner_class(
         "MlpPolicy",
@@ -501,7 +502,7 @@ def build_agent(cfg: AlgoConfig, task: GoalTask, buffer: ReplayBuffer, explorati
         # the targets start as copies of the online networks (baselines' init_target_net_op)
         model.actor_target.load_state_dict(model.actor.state_dict())
         model.critic_target.load_state_dict(model.critic.state_dict())
-    normalizer = ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg)
+    normalizer = ObsGoalNormalizer(task.obs_dim, task.goal_dim, cfg, workers)
     model.normalizer = normalizer
     model.action_l2 = getattr(cfg, "action_l2", 0.0)  # dqn has no actor
     model.update_order = getattr(cfg, "update_order", None)

@@ -202,7 +202,8 @@ def build_learner(cfg: Config, seeds: Seeds):
     buffer = build_buffer(cfg.buffer, task, cfg.strategy.name, cfg.k, rng, total_batches, workers=budget.workers)
     action_dim = int(task.action_space.n) if discrete else task.action_dim
     exploration = Exploration(cfg.noise, action_dim, discrete, rng, n_envs=cfg.envs)
-    agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch, device=cfg.device)
+    agent = build_agent(cfg.algo, task, buffer, exploration, seed=seeds.torch, device=cfg.device,
+                        workers=budget.workers)
     return task, rng, buffer, agent
 
 

@@ -384,15 +384,36 @@ def test_normalizer_learns_from_relabeled_transitions_by_default(relabel_probabi
 
 def test_normalizer_starts_as_baselines_with_a_count_of_one():
     """baselines' Normalizer: sums of x and x^2 and a count that starts at 1 (SB3's RunningMeanStd starts at a
-    count of 1e-4 with var 1): before any data it divides by eps; after x = 3 its mean is 3 / 2, its variance
-    9 / 2 - 9 / 4."""
-    norm = Normalizer(1, eps=0.01, clip=1e9)
-    assert norm(np.array([[1.0]]))[0, 0] == pytest.approx(100.0)  # (1 - 0) / eps
+    count of 1e-4 with var 1); its mean and std variables are 0 and 1 until the first recompute_stats, so before
+    any data it only clips; after x = 3 its mean is 3 / 2, its variance 9 / 2 - 9 / 4."""
+    norm = Normalizer(1, eps=0.01, clip=5.0)
+    assert norm(np.array([[1.0], [-2.5], [7.0]]))[:, 0].tolist() == [1.0, -2.5, 5.0]  # (x - 0) / 1, clipped
+    assert norm.mean[0] == 0.0 and norm.std[0] == 1.0
     norm.update(np.array([[3.0]]))
     assert norm.mean[0] == pytest.approx(1.5) and norm.std[0] == pytest.approx(np.sqrt(4.5 - 2.25))
     restored = Normalizer(1, eps=0.01, clip=1e9)
     restored.load_state_dict(norm.state_dict())
     assert restored.mean[0] == norm.mean[0] and restored.std[0] == norm.std[0]
+    fresh = Normalizer(1, eps=0.01, clip=1e9)
+    fresh.load_state_dict(Normalizer(1, eps=0.01, clip=1e9).state_dict())
+    assert fresh.std[0] == 1.0  # a checkpoint of a normalizer without data restores one without data
+
+
+def test_normalizer_averages_the_workers_statistics_as_baselines_mpi_does():
+    """N baselines workers each sum their own rows and average sum, sumsq and count over the workers (count 1 +
+    mean rows per worker); herlab's one normalizer of all rows must end with the same mean and std, which differ
+    from pooling all rows with a count of 1 + all rows (the pseudo-observation at 0 weighs N times more)."""
+    rng = np.random.default_rng(3)
+    per_worker = [rng.normal(2.0, 0.5, size=(4, 1)) for _ in range(8)]
+    averaged = Normalizer(1, eps=0.01, clip=1e9, workers=8)
+    averaged.update(np.concatenate(per_worker))
+    count = 1 + np.mean([len(x) for x in per_worker])
+    mean = np.mean([x.sum() for x in per_worker]) / count
+    var = np.mean([np.square(x).sum() for x in per_worker]) / count - mean**2
+    assert averaged.mean[0] == pytest.approx(mean, rel=1e-12) and averaged.std[0] == pytest.approx(np.sqrt(var))
+    pooled = Normalizer(1, eps=0.01, clip=1e9)
+    pooled.update(np.concatenate(per_worker))
+    assert abs(pooled.mean[0] - averaged.mean[0]) > 0.1  # 32/33 against 4/5 of the rows' mean, about 2
 
 
 def test_normalizer_episode_rule_folds_in_the_raw_episode():
