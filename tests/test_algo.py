@@ -290,11 +290,9 @@ def reference_train(model, n_batches: int, batch_size: int) -> None:
             model.actor.optimizer.step()
 
 
-@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
-@pytest.mark.parametrize("prioritized", [False, True])
-def test_train_is_the_plain_update_through_sb3s_networks_exactly(algo, prioritized, monkeypatch):
-    """herlab's train() skips SB3's feature extractors and Optimizer.step's bookkeeping; the parameters, Adam
-    state and draws must still be bit for bit those of the plain update (IS weights random when prioritized)."""
+def herlab_and_reference_ends(algo: str, prioritized: bool, monkeypatch) -> dict:
+    """label -> (parameters, optimizer states, buffer RNG state) after 5 steps of herlab's train() ('herlab') and of
+    :func:`reference_train` ('reference') from the same start (IS weights random when prioritized)."""
     monkeypatch.setattr(herlab.algo, "TARGET_PASS_ROWS", 32)  # one target pass per batch, as the reference does
     ends = {}
     for label in ("herlab", "reference"):
@@ -313,12 +311,36 @@ def test_train_is_the_plain_update_through_sb3s_networks_exactly(algo, prioritiz
             [s for name in sorted(optimizers) for s in optimizers[name].state_dict()["state"].values()],
             buffer.rng.bit_generator.state,
         )
+    return ends
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+@pytest.mark.parametrize("prioritized", [False, True])
+def test_train_is_the_plain_update_through_sb3s_networks_exactly(algo, prioritized, monkeypatch):
+    """herlab's train() skips SB3's feature extractors and Optimizer.step's bookkeeping; with torch's own matmuls
+    (herlab.precision.ONEDNN off) the parameters, Adam state and draws must be bit for bit the plain update's."""
+    monkeypatch.setattr(herlab.precision, "ONEDNN", False)
+    ends = herlab_and_reference_ends(algo, prioritized, monkeypatch)
     (params, states, rng), (ref_params, ref_states, ref_rng) = ends["herlab"], ends["reference"]
     assert rng == ref_rng
     assert all(th.equal(a, b) for a, b in zip(params, ref_params))
     assert len(states) == len(ref_states) > 0
     for state, ref in zip(states, ref_states):
         assert state.keys() == ref.keys() and all(th.equal(state[k], ref[k]) for k in state)
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "td3", "dqn"])
+@pytest.mark.parametrize("prioritized", [False, True])
+def test_train_through_onednn_is_the_plain_update_to_float32_rounding(algo, prioritized, monkeypatch):
+    """herlab's CPU path sends every Linear to oneDNN, whose sums round in another order than torch's MKL calls:
+    after 5 steps the parameters may differ in float32's last digits, not more (a wrong gradient moves them by
+    about the learning rate, 1e-3, in the first step)."""
+    assert herlab.precision.ONEDNN  # torch's x86 and aarch64 CPU wheels have oneDNN
+    ends = herlab_and_reference_ends(algo, prioritized, monkeypatch)
+    (params, _, rng), (ref_params, _, ref_rng) = ends["herlab"], ends["reference"]
+    assert rng == ref_rng
+    for a, b in zip(params, ref_params):
+        th.testing.assert_close(a, b, rtol=1e-4, atol=2e-5)
 
 
 @pytest.mark.parametrize(
@@ -524,10 +546,42 @@ def test_bfloat16_keeps_q_values_targets_and_td_errors_at_float32_resolution():
     assert len(th.unique(td_error)) > 200
 
 
-def test_float32_forward_is_the_network_itself():
+def test_float32_forward_is_the_network_itself(monkeypatch):
     net = critic_at(-5.0)
     x = th.randn(64, 32)
-    assert th.equal(herlab.algo.forward(net, x, "float32"), net(x))
+    th.testing.assert_close(herlab.algo.forward(net, x, "float32"), net(x), rtol=1e-5, atol=1e-5)  # oneDNN
+    monkeypatch.setattr(herlab.precision, "ONEDNN", False)
+    assert th.equal(herlab.algo.forward(net, x, "float32"), net(x))  # torch's own layers
+
+
+@pytest.mark.parametrize("relu", [False, True])
+@pytest.mark.parametrize("dtype", [th.float32, th.bfloat16])
+def test_onednn_linear_has_torchs_values_and_gradients(relu, dtype):
+    """OneDNNLinear against torch's linear (and ReLU) under autocast, the path it replaces: output, dL/dx, dL/dW
+    and dL/db, the weight's gradient in float32 as the optimizer needs it; bfloat16 to its 8-bit mantissa."""
+    g = th.Generator().manual_seed(0)
+    x = th.randn(300, 40, generator=g)
+    weight = th.randn(24, 40, generator=g, requires_grad=True)
+    bias = th.randn(24, generator=g, requires_grad=True)
+    upstream = th.randn(300, 24, generator=g)
+    outputs = {}
+    for path in ("onednn", "torch"):
+        xi = x.to(dtype).requires_grad_(True)
+        weight.grad = bias.grad = None
+        if path == "onednn":
+            y = herlab.precision.OneDNNLinear.apply(xi, weight, bias, relu)
+        else:
+            with th.autocast("cpu", dtype=th.bfloat16, enabled=dtype == th.bfloat16):
+                y = th.nn.functional.linear(xi, weight, bias)
+                y = th.relu(y) if relu else y
+        (y.float() * upstream).sum().backward()
+        outputs[path] = (y.float(), xi.grad.float(), weight.grad.clone(), bias.grad.clone())
+        assert y.dtype == dtype and weight.grad.dtype == th.float32
+    tolerance = dict(rtol=1e-5, atol=1e-4) if dtype == th.float32 else dict(rtol=2e-2, atol=0.15)
+    for mine, theirs in zip(outputs["onednn"], outputs["torch"]):
+        th.testing.assert_close(mine, theirs, **tolerance)
+    if relu:
+        assert (outputs["onednn"][0] == 0).float().mean() > 0.3  # the ReLU did cut
 
 
 def test_bfloat16_is_refused_on_a_cpu_without_native_bfloat16(monkeypatch):
