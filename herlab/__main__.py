@@ -26,7 +26,7 @@ from omegaconf import DictConfig
 
 from herlab.callbacks import record_refusal
 from herlab.config import Config, ConfigError, register, to_config
-from herlab.run_folder import RunFolderError
+from herlab.run_folder import RunFolderBusy, RunFolderError
 from herlab.search import objective
 from herlab.validation import validate
 
@@ -98,6 +98,11 @@ def main(cfg: DictConfig) -> float:
         # in its folder, a folder in use) leaves run.json as it is, so the summary learns of it from its note.
         if isinstance(err, RunFolderError):
             record_refusal(Path(hydra_cfg.sweep.dir), run_dir, err)
+        if isinstance(err, RunFolderBusy):  # not a failure: the other process trains this run
+            log.info("left to another process: %s", err)
+            print(f"herlab: run left to the process that holds it: {err}; the sweep's summary says whether it "
+                  "completed there", file=sys.stderr)
+            return float("nan")
         log.error("run failed: %s: %s (%s)", type(err).__name__, err, run_dir)
         print(f"herlab: run failed: {type(err).__name__}: {err} ({run_dir})", file=sys.stderr)
         return float("nan")

@@ -344,6 +344,9 @@ def check_algo_config(cfg: AlgoConfig) -> AlgoSpec:
         require(cfg.policy_delay >= 1, "algo.policy_delay", cfg.policy_delay, "an integer >= 1")
         require_finite(cfg.target_policy_noise, "algo.target_policy_noise", 0.0)
         require_finite(cfg.target_noise_clip, "algo.target_noise_clip", 0.0)
+        require(cfg.target_policy_noise == 0 or cfg.target_noise_clip > 0, "algo.target_noise_clip",
+                cfg.target_noise_clip, f"a number > 0 with algo.target_policy_noise={cfg.target_policy_noise}: a clip "
+                "of 0 cuts every smoothing draw to 0 (for no smoothing, set algo.target_policy_noise=0)")
         default_clip = TD3Config().target_noise_clip
         require(cfg.target_policy_noise > 0 or cfg.target_noise_clip == default_clip, "algo.target_noise_clip",
                 cfg.target_noise_clip, f"{default_clip} (its default) with algo.target_policy_noise=0: no smoothing "

@@ -97,15 +97,29 @@ def check_buffer_config(cfg: BufferConfig, k: int, strategy: str) -> None:
         require(0.0 <= cfg.alpha <= MAX_ALPHA, "buffer.alpha", cfg.alpha, ALPHA_RANGE)
         require(0.0 <= cfg.beta0 <= 1.0, "buffer.beta0", cfg.beta0, "a number in [0, 1]")
         require_finite(cfg.eps, "buffer.eps", 0.0, inclusive=False)
+        default = type(cfg)()
+        level = "transitions" if isinstance(cfg, PERConfig) else "episodes"
+        require(cfg.alpha != 0 or cfg.beta0 == default.beta0, "buffer.beta0", cfg.beta0,
+                f"{default.beta0} (its default) with buffer.alpha=0: {level} are then drawn uniformly and their IS "
+                "weights are 1 whatever beta0 is")
     if isinstance(cfg, PERConfig):
         require(cfg.new_priority in NEW_PRIORITIES, "buffer.new_priority", cfg.new_priority,
                 f"one of {list(NEW_PRIORITIES)}")
         require(cfg.alpha != 0 or cfg.new_priority == "max", "buffer.new_priority", cfg.new_priority,
                 "'max' (its default) with buffer.alpha=0: every priority is then 1, whatever a new one starts at")
+        require(cfg.alpha != 0 or cfg.eps == default.eps, "buffer.eps", cfg.eps,
+                f"{default.eps} (its default) with buffer.alpha=0: every priority p^0 is then 1, whatever eps adds")
     if isinstance(cfg, HGRConfig):
         require(0.0 <= cfg.alpha_pair <= MAX_ALPHA, "buffer.alpha_pair", cfg.alpha_pair, ALPHA_RANGE)
         require(0.0 <= cfg.beta0_pair <= 1.0, "buffer.beta0_pair", cfg.beta0_pair, "a number in [0, 1]")
-        default = HGRConfig()
+        require(cfg.alpha != 0 or cfg.alpha_pair != 0 or cfg.eps == default.eps, "buffer.eps", cfg.eps,
+                f"{default.eps} (its default) with buffer.alpha=0 and buffer.alpha_pair=0: no priority is then used")
+        # k=0 keeps every sample's original goal; with original_goal=uniform those draw their transition uniformly
+        # and update no priority, so nothing is ever ranked: the run is buffer=uniform's, whatever the strategy,
+        # alpha, beta0, alpha_pair and beta0_pair say
+        require(k != 0 or cfg.original_goal != "uniform", "buffer.original_goal", cfg.original_goal,
+                "'pairs' (its default) with k=0: every sample then keeps its original goal, and with 'uniform' none "
+                "is ranked or updates a priority (that run is buffer=uniform's)")
         require(strategy != "random" or cfg.alpha_pair == default.alpha_pair, "buffer.alpha_pair", cfg.alpha_pair,
                 f"{default.alpha_pair} (its default) with strategy=random: random goals come from the whole buffer, "
                 "so no (transition, goal) pair is ranked")

@@ -212,6 +212,9 @@ class SweepSummary(Callback):
                      if info.get("status") == "running" and (holder := lock_holder(folder)) is not None}
         for folder, holder in elsewhere.items():
             print(f"  running in another process ({holder}): {folder}")
+        if elsewhere:
+            print("  those runs are the other process's; once it ends, the same command skips what it completed and "
+                  "continues what it left from its checkpoint")
         bad = {folder: info for folder, info in statuses.items()
                if info.get("status") != "completed" and folder not in elsewhere}
         for folder, info in bad.items():

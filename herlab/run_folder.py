@@ -52,7 +52,13 @@ VERSIONED_PACKAGES = ("herlab", "torch", "numpy", "stable-baselines3", "gymnasiu
 SEGMENT_KEYS = ("cpu", "cpu_capability", "torch_threads", "device")
 CONFIG_COPY = "config.yaml"
 LOCK = "run.lock"
-RESTART_HINT = "rerun with restart=true to train this run from scratch"
+# What an unfinished run that cannot continue is told to type: such a run is marked failed (or its run.json is
+# unreadable), which restart=failed discards; in a sweep it retrains just those runs, where restart=true would
+# retrain every run of the sweep.
+RESTART_HINT = "rerun with restart=failed to train this run from scratch (in a sweep: only its failed runs)"
+# ... and a completed run whose extension cannot continue, which stays completed (restart=failed keeps it).
+COMPLETED_HINT = ("the run stays completed with the epochs it has; to train it from scratch, rerun it alone (its own "
+                  "overrides) with restart=true")
 
 
 class RunFolderError(RuntimeError):
@@ -193,6 +199,14 @@ class RunFolder:
             yield
         finally:
             os.close(fd)  # releases the lock
+
+    def failed(self) -> bool:
+        """Whether the run here failed, as ``restart=failed`` asks: marked failed, or a run.json that cannot be read
+        (no run is known to have completed here)."""
+        try:
+            return (read_info(self.path) or {}).get("status") == "failed"
+        except ValueError:  # json.JSONDecodeError
+            return True
 
     def read_info(self) -> Optional[dict]:
         try:

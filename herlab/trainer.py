@@ -46,6 +46,7 @@ from herlab.logger import RunLogger, build_logger
 from herlab.noise import Exploration
 from herlab.per import AnnealedExponent
 from herlab.run_folder import (
+    COMPLETED_HINT,
     RESTART_HINT,
     RunFolder,
     RunFolderCorrupt,
@@ -395,7 +396,7 @@ def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
     digest, identity = config_hash(cfg), identity_hash(cfg)
     checkpoint_path = folder.path / CHECKPOINT
     restart = cfg.restart.lower()
-    if restart == "true" or (restart == "failed" and (folder.read_info() or {}).get("status") == "failed"):
+    if restart == "true" or (restart == "failed" and folder.failed()):
         folder.discard()
     info = folder.read_info()
     if info is not None:
@@ -413,8 +414,7 @@ def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
             state = load_checkpoint(checkpoint_path, identity, digest)
             folder.check_rows(state["epoch"])
         except RunFolderCorrupt as err:
-            _fail_unless_completed(folder, info, err)
-            raise
+            raise _fail_unless_completed(folder, info, err) from None
     trainer = Trainer(cfg)
     try:
         if state is not None:
@@ -431,8 +431,7 @@ def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
         finally:
             logger.close(final_success_rate)
     except RunFolderError as err:  # found in what an earlier session left, before this one wrote anything
-        _fail_unless_completed(folder, info or {}, err)
-        raise
+        raise _fail_unless_completed(folder, info or {}, err) from None
     except BaseException as err:
         folder.fail(err)
         raise
@@ -442,11 +441,14 @@ def _train_locked(cfg: Config, folder: RunFolder, dict_config) -> RunResult:
     return result
 
 
-def _fail_unless_completed(folder: RunFolder, info: dict, err: RunFolderError) -> None:
-    """An unfinished run that cannot continue is marked failed with the reason. A completed run keeps its status:
-    its results stand, only the extension asked of it is refused."""
+def _fail_unless_completed(folder: RunFolder, info: dict, err: RunFolderError) -> RunFolderError:
+    """An unfinished run that cannot continue is marked failed with the reason: ``err``, to raise. A completed run
+    keeps its status (its results stand, only the extension asked of it is refused), so restart=failed would not
+    discard it: the error to raise says what does."""
     if info.get("status") != "completed":
         folder.fail(err)
+        return err
+    return type(err)(str(err).replace(RESTART_HINT, COMPLETED_HINT))
 
 
 def _mismatch(cfg: Config, folder: RunFolder, info: dict, digest: str, dict_config) -> RunFolderMismatch:

@@ -88,6 +88,10 @@ def check_memory(cfg: Config, task: env.GoalTask) -> None:
     if total > available:
         key = max(needs, key=lambda k: needs[k][1])  # the largest share is the value to make smaller
         value = needs[key][0]
+        # bit flipping's n_bits sets the observation, the goal and the episode length, so every share grows with it:
+        # where the networks and a batch alone would not fit, no buffer.size can help, and n_bits is the value to name
+        if hasattr(cfg.env, "n_bits") and total - needs["buffer.size"][1] > available:
+            key, value = "env.n_bits", cfg.env.n_bits
         parts = ", ".join(f"{k}: {_gib(cost)}" for k, (_, cost) in needs.items())
         raise ConfigError(
             f"{key}={value!r} is not allowed: this run would need {_gib(total)} of memory ({parts}; "

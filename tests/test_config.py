@@ -149,6 +149,14 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
         (["buffer=hgr", "strategy=random", "buffer.beta0_pair=0.7"], "buffer.beta0_pair=0.7"),
         (["buffer=hgr", "buffer.alpha_pair=0", "buffer.beta0_pair=0.7"], "buffer.beta0_pair=0.7"),
         (["algo=td3", "algo.target_policy_noise=0", "algo.target_noise_clip=0.1"], "algo.target_noise_clip=0.1"),
+        (["algo=td3", "algo.target_noise_clip=0"], "algo.target_noise_clip=0.0"),
+        (["buffer=per", "buffer.alpha=0", "buffer.beta0=0.7"], "buffer.beta0=0.7"),
+        (["buffer=per", "buffer.alpha=0", "buffer.eps=0.01"], "buffer.eps=0.01"),
+        (["buffer=hgr", "buffer.alpha=0", "buffer.beta0=0.7"], "buffer.beta0=0.7"),
+        (["buffer=hgr", "buffer.alpha=0", "buffer.alpha_pair=0", "buffer.eps=0.01"], "buffer.eps=0.01"),
+        (["buffer=hgr", "k=0", "buffer.original_goal=uniform"], "buffer.original_goal='uniform'"),
+        (["buffer=hgr", "k=0", "buffer.original_goal=uniform", "strategy=episode", "buffer.alpha_pair=0.3"],
+         "buffer.original_goal='uniform'"),
         (["algo.update_order=later"], "algo.update_order='later'"),
         (["algo.init=zeros"], "algo.init='zeros'"),
         (["buffer.overwrite=never"], "buffer.overwrite='never'"),
@@ -157,7 +165,7 @@ def test_hydra_refuses_unknown_options_keys_and_types(overrides, exception):
         # sizes that could only end in an out-of-memory error are refused with what they would need
         (["buffer.size=1000000000000000"], "buffer.size=1000000000000000"),
         (["budget.batch_size=1000000000000"], "budget.batch_size=1000000000000"),
-        (["algo=dqn", "env=bit_flip", "env.n_bits=1000000"], "GiB of memory"),
+        (["algo=dqn", "env=bit_flip", "env.n_bits=1000000"], "env.n_bits=1000000"),
     ],
 )
 def test_validation_names_key_value_and_allowed(overrides, key_and_value):
@@ -176,6 +184,11 @@ def test_validation_names_key_value_and_allowed(overrides, key_and_value):
     ["algo=td3", "algo.target_policy_noise=0"],
     ["buffer=per", "k=0"],
     ["k=1000000"],
+    ["algo=td3", "algo.target_noise_clip=0.01"],
+    ["buffer=per", "buffer.alpha=0"],
+    ["buffer=hgr", "buffer.alpha=0", "buffer.alpha_pair=0.5", "buffer.eps=0.01"],
+    ["buffer=hgr", "k=0"],
+    ["buffer=hgr", "k=1", "buffer.original_goal=uniform"],
 ])
 def test_values_that_are_used_are_accepted(overrides):
     """The other side of each refusal above: the same keys where the run does use them."""

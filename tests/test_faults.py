@@ -70,16 +70,42 @@ def test_a_damaged_run_folder_fails_the_run_with_a_one_line_reason(tmp_path, fau
     with pytest.raises(RunFolderCorrupt, match=message) as caught:
         train(typed_cfg(TINY), folder)
     text = str(caught.value)
-    assert "\n" not in text and "rerun with restart=true" in text
+    assert "\n" not in text and "rerun with restart=failed" in text
     info = json.loads((folder / "run.json").read_text())
     assert info["status"] == "failed" and info["error"]["type"] == "RunFolderCorrupt"
     assert info["error"]["message"] == text
     # what the message says to type trains the run from scratch, to the rows of a clean run
-    train(typed_cfg(TINY + ["restart=true"]), folder)
+    train(typed_cfg(TINY + ["restart=failed"]), folder)
     train(typed_cfg(TINY), tmp_path / "clean")
     pd.testing.assert_frame_equal(pd.read_csv(folder / "metrics.csv").drop(columns="wall_s"),
                                   pd.read_csv(tmp_path / "clean" / "metrics.csv").drop(columns="wall_s"))
     assert json.loads((folder / "run.json").read_text())["status"] == "completed"
+
+
+def test_an_unreadable_run_json_is_retrained_by_restart_failed(tmp_path):
+    folder = tmp_path / "run"
+    interrupted_run(folder)
+    (folder / "run.json").write_text('{"status": "runn')
+    with pytest.raises(RunFolderCorrupt, match="run.json is not valid JSON") as caught:
+        train(typed_cfg(TINY), folder)
+    assert "restart=failed" in str(caught.value)
+    train(typed_cfg(TINY + ["restart=failed"]), folder)  # what it says to type
+    assert json.loads((folder / "run.json").read_text())["status"] == "completed"
+
+
+def test_a_completed_run_whose_extension_cannot_continue_stays_completed_and_says_restart_true(tmp_path):
+    """restart=failed discards only failed runs, so a completed run's refused extension must not point to it."""
+    folder = tmp_path / "run"
+    train(typed_cfg(TINY), folder)
+    truncate_checkpoint(folder, tmp_path)
+    epochs = typed_cfg(TINY).budget.epochs
+    with pytest.raises(RunFolderCorrupt, match="checkpoint.pt is corrupt or truncated") as caught:
+        train(typed_cfg(TINY + [f"budget.epochs={epochs + 1}"]), folder)
+    text = str(caught.value)
+    assert "restart=true" in text and "restart=failed" not in text and "stays completed" in text
+    assert json.loads((folder / "run.json").read_text())["status"] == "completed"
+    train(typed_cfg(TINY + [f"budget.epochs={epochs + 1}", "restart=true"]), folder)
+    assert json.loads((folder / "run.json").read_text())["epochs_completed"] == epochs + 1
 
 
 @pytest.mark.parametrize("fault", ["truncated checkpoint", "checkpoint of another seed"])
@@ -93,7 +119,7 @@ def test_the_cli_reports_a_damaged_run_folder_in_one_line_without_a_traceback(tm
     assert "Traceback" not in result.stderr
     lines = [line for line in result.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("herlab: ") and message in lines[0], result.stderr
-    assert str(folder / CHECKPOINT) in lines[0] and "restart=true" in lines[0]
+    assert str(folder / CHECKPOINT) in lines[0] and "restart=failed" in lines[0]
     assert json.loads((folder / "run.json").read_text())["status"] == "failed"
 
 

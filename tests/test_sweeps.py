@@ -169,6 +169,7 @@ def test_a_run_another_process_trains_is_listed_and_one_cut_short_fails_the_swee
         assert lock_holder(other.path) == holder  # looking did not take it
     assert beside.returncode == 0, beside.stderr[-2000:]
     assert f"running in another process ({holder}): {other.path}" in beside.stdout
+    assert "once it ends, the same command skips what it completed" in beside.stdout  # what to type, and when
     assert "running: " not in beside.stderr
     assert lock_holder(other.path) is None  # the lock file stays, nobody holds it
     cut_short = run_cli(common, cwd=tmp_path)
@@ -190,6 +191,8 @@ def test_a_run_another_sweep_trained_meanwhile_is_not_this_sweeps_fault(tmp_path
     assert beside.returncode == 0, beside.stderr[-2000:]
     assert f"trained by another process: {other.path}" in beside.stdout
     assert "refused:" not in beside.stderr
+    # the refused job is not called a failure: the other process holds it
+    assert "run failed" not in beside.stderr and "left to the process that holds it" in beside.stderr
 
 
 def test_two_sweeps_on_one_folder_keep_their_refusal_notes_apart(tmp_path, monkeypatch, capsys):
