@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from analysis.figures import BAND_LABELS, X_LABELS, plot_learning_curves
-from analysis.runs import RunSet, load_runs, long_table, variant_keys
+from analysis.runs import PRECISION_KEY, RunSet, load_runs, long_table, variant_keys
 from analysis.stats import FINAL_PERCENT, MEASURES, Final
 from analysis.tables import (budget_warnings, curves, display_results, final_success_display, improvement_table,
                              results_table, to_latex, to_markdown)
@@ -43,6 +43,9 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument("--reference", type=Path, default=None, metavar="FILE.yaml",
                         help="a seed's own numbers (analysis/references/PRESET.yaml): reference.md puts herlab's "
                              "runs beside them, each scored by the seed's measure, with the share of its budget")
+    parser.add_argument("--mixed-precision", action="store_true",
+                        help="compare arms whose runs trained in different algo.precision values (refused without "
+                             "it); every arm's label then names its precision")
     add_figure_arguments(parser)
     args = parser.parse_args(argv)
     if args.last is not None and args.last < 1:
@@ -111,6 +114,24 @@ def check_vs_keys(run_set: RunSet, keys: Sequence[str]) -> Optional[str]:
         except ValueError:
             return f"--vs {key}: its values ({', '.join(values)}) are not all numbers; --vs needs a numeric key"
     return None
+
+
+def check_precision_mix(run_set: RunSet) -> Optional[str]:
+    """Why the included runs cannot be compared in one table: within a task, their arms differ in
+    ``algo.precision`` as well as in what tells them apart (a bfloat16 arm beside a float32 one would credit the
+    precision's effect to the arm); None where each task's runs share one precision, or where the precision is all
+    that varies (a precision check)."""
+    others = [key for key in variant_keys(run_set.included) if key != PRECISION_KEY]
+    by_env: Dict[str, set] = {}
+    for run in run_set.included:
+        by_env.setdefault(str(run.config.get("env")), set()).add(str(run.config.get(PRECISION_KEY) or "float32"))
+    mixed = {env: precisions for env, precisions in by_env.items() if len(precisions) > 1}
+    if not mixed or not others:
+        return None
+    env, precisions = sorted(mixed.items())[0]
+    return (f"these runs of env={env} differ in algo.precision ({', '.join(sorted(precisions))}) as well as in "
+            f"{', '.join(others)}: the arms of one comparison must share one precision; analyse each precision's "
+            "runs apart, or add --mixed-precision to keep them together with algo.precision in every arm's label")
 
 
 def write_final_against(included, key: str, out: Path, band: str, final: Final, names) -> Tuple[List[Path], str]:
@@ -307,7 +328,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"analysis: no run folders (with run.json, .hydra/config.yaml, or config.yaml beside metrics.csv) "
               f"under {', '.join(map(str, args.paths))}", file=sys.stderr)
         return 2
-    problem = check_vs_keys(run_set, args.vs)
+    problem = check_vs_keys(run_set, args.vs) or (None if args.mixed_precision else check_precision_mix(run_set))
     if problem:
         print(f"analysis: {problem}", file=sys.stderr)
         return 2

@@ -29,6 +29,8 @@ import yaml
 
 from herlab.config import NON_RESULT_KEYS
 
+# The key of a run's matmul precision (algo.precision): arms of one comparison must share it (analysis.report).
+PRECISION_KEY = "algo.precision"
 # Config keys every table shows, in this order; other keys appear only when they vary.
 STANDARD_KEYS = ("env", "algo", "buffer", "strategy", "k", "noise", "seed", "seeding")
 # Keys that never change a result: not columns, never a variant (the list herlab's config hash leaves out).
@@ -361,9 +363,12 @@ def variant_keys(runs: Sequence[Run]) -> List[str]:
     for key in varying_keys(runs):
         if key in ("seed", "env"):
             continue
+        # a precision that varies within a task is always named, even where it follows another key (a bfloat16
+        # her arm beside a float32 uniform one): analysis.report refuses such a table unless asked for it
+        given = ["env"] if key == PRECISION_KEY else ["env", *chosen]
         groups: Dict[tuple, set] = {}
         for run in runs:
-            group = tuple(repr(run.config.get(k)) for k in ["env", *chosen])
+            group = tuple(repr(run.config.get(k)) for k in given)
             groups.setdefault(group, set()).add(repr(run.config.get(key)))
         if any(len(values) > 1 for values in groups.values()):
             chosen.append(key)

@@ -15,6 +15,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from analysis.report import main as analysis_main
 from analysis.runs import load_runs, long_table
@@ -371,6 +372,48 @@ def test_vs_refuses_a_key_it_cannot_draw_before_writing_anything(tmp_path, capsy
     assert analysis_main([str(tmp_path / "sweep"), "--out", str(tmp_path / "r"), "--vs", key]) == 2
     assert says in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+def precision_run(root, name, buffer, precision, seed):
+    folder = make_run(root, name, [0.2, 0.6], buffer=buffer, seed=seed)
+    config = yaml.safe_load((folder / ".hydra" / "config.yaml").read_text())
+    config["algo"]["precision"] = precision
+    (folder / ".hydra" / "config.yaml").write_text(yaml.safe_dump(config))
+
+
+def test_arms_that_differ_in_precision_as_well_are_refused_or_labelled(tmp_path, capsys):
+    """her in bfloat16 beside uniform in float32 would credit bfloat16's effect to HER: refused before anything is
+    written, unless --mixed-precision asks for it, when each arm's label names its precision."""
+    for seed in range(2):
+        precision_run(tmp_path / "sweep", f"her-{seed}", "her", "bfloat16", seed)
+        precision_run(tmp_path / "sweep", f"uniform-{seed}", "uniform", "float32", seed)
+    assert analysis_main([str(tmp_path / "sweep"), "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert "env=fetch_push differ in algo.precision (bfloat16, float32) as well as in buffer" in err and "--mixed-precision" in err
+    assert not (tmp_path / "r").exists()
+    code, results, markdown, _ = report(tmp_path / "sweep", "--mixed-precision", "--bootstrap-reps", "200",
+                                        out=tmp_path / "r")
+    assert code == 0 and "bfloat16" in markdown and "float32" in markdown
+
+
+def test_tasks_of_different_precisions_are_compared_within_each_task(tmp_path):
+    """her_vs_ddpg's 1-worker Reach in float32 beside 8-worker Push in bfloat16: each panel shares a precision."""
+    for seed in range(2):
+        for buffer in ("her", "uniform"):
+            precision_run(tmp_path / "sweep", f"push-{buffer}-{seed}", buffer, "bfloat16", seed)
+            folder = make_run(tmp_path / "sweep", f"reach-{buffer}-{seed}", [0.5, 0.9], env="fetch_reach",
+                              buffer=buffer, seed=seed)
+            assert "precision" not in (folder / ".hydra" / "config.yaml").read_text()  # float32, its default
+    code, results, *_ = report(tmp_path / "sweep", "--bootstrap-reps", "200")
+    assert code == 0 and set(results.variant) == {"buffer=her", "buffer=uniform"}  # no precision in a label
+
+
+def test_runs_that_differ_only_in_precision_are_a_precision_check(tmp_path):
+    for seed in range(2):
+        for precision in ("float32", "bfloat16"):
+            precision_run(tmp_path / "sweep", f"{precision}-{seed}", "her", precision, seed)
+    code, results, markdown, _ = report(tmp_path / "sweep", "--bootstrap-reps", "200")
+    assert code == 0 and len(results) == 2
 
 
 # -- 10. the final-success table (a row per variant, a column per env) ----------------------------------------------
