@@ -11,9 +11,12 @@ Everything runs with one torch thread, except the 8-worker rows that say otherwi
    with n_envs = 1, 2, 4 (4 episodes per cycle, subprocess envs). Each run has a fresh process to itself; runs
    are interleaved over rounds so machine drift cancels; the table shows the median over rounds.
    Then 8 emulated workers (budget.workers=8, the schedule of the Push, Slide and PickAndPlace presets: 16
-   episodes per cycle in 16 envs, 40 batches of 2048, 80 test episodes): float32 and bfloat16, at 1 torch thread
-   and at all cores, and with the 16 envs in subprocesses (`--workers` runs only this table; `--blas` compares
-   numpy's BLAS on 1 thread, herlab's setting, with all cores on the bfloat16 1-thread run).
+   episodes per cycle in 16 envs, 40 batches of 2048, 160 test episodes): float32 with torch's own matmuls (MKL,
+   herlab's before issue 45), float32 and bfloat16 by oneDNN at 1 torch thread, and at all cores and with the 16
+   envs in subprocesses. `--workers` runs only this table (at 1 thread unless `--all-cores`), prints the
+   bfloat16/float32 ratio of the whole run and where an 8-worker cycle's time goes in each precision, with the
+   most any update precision could give; every table warns of rows that shared the cores with other work or whose
+   rounds disagree. `--blas` compares numpy's BLAS on 1 thread, herlab's setting, with all cores.
 2. The cost of one gradient update (DDPG, batch 256): herlab, SB3, and a minimal PyTorch loop of the same networks
    (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes; the same with 3x8
    nets, where what is measured is each implementation's own cost per step.
@@ -38,6 +41,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Optional
 
 import numpy as np
 import torch as th
@@ -385,8 +389,9 @@ def timing(targets: dict):
 GRADIENT_STEPS = "gradient steps (networks, losses, Adam)"
 
 
-def cycle_breakdown(epochs: int, cycles: int) -> dict:
-    """ms per cycle spent in each part of one herlab DDPG+HER run (test episodes included in collection)."""
+def cycle_breakdown(overrides, cycles: int) -> dict:
+    """ms per cycle spent in each part of one herlab run of ``overrides`` (``cycles`` cycles in all), test episodes
+    included in the env and acting parts and also timed on their own."""
     from gymnasium_robotics.envs.robot_env import BaseRobotEnv, MujocoRobotEnv
 
     import herlab.algo
@@ -402,12 +407,26 @@ def cycle_breakdown(epochs: int, cycles: int) -> dict:
         "env_step": (BaseRobotEnv, "step"),
         "physics": (MujocoRobotEnv, "_mujoco_step"),
     }
-    cfg = herlab_config(schedule(epochs, cycles))
-    with timing(targets) as s, tempfile.TemporaryDirectory() as folder:
+    cfg = herlab_config(overrides)
+    tests = {"s": 0.0}
+    collect = herlab.trainer.collect_episodes
+
+    def collect_timing_tests(venv, agent, task, n_episodes, explore):
         start = time.perf_counter()
-        herlab.trainer.train(cfg, Path(folder))
-        wall = time.perf_counter() - start
-    n = epochs * cycles / 1000  # ms per cycle
+        try:
+            return collect(venv, agent, task, n_episodes, explore)
+        finally:
+            tests["s"] += 0.0 if explore else time.perf_counter() - start
+
+    herlab.trainer.collect_episodes = collect_timing_tests
+    try:
+        with timing(targets) as s, tempfile.TemporaryDirectory() as folder:
+            start = time.perf_counter()
+            herlab.trainer.train(cfg, Path(folder))
+            wall = time.perf_counter() - start
+    finally:
+        herlab.trainer.collect_episodes = collect
+    n = cycles / 1000  # ms per cycle
     parts = {
         GRADIENT_STEPS: (s["train"] - s["sample"] - s["to_tensors"]) / n,
         "replay sampling and normalization": (s["sample"] + s["to_tensors"]) / n,
@@ -417,7 +436,18 @@ def cycle_breakdown(epochs: int, cycles: int) -> dict:
         "vector env and episode bookkeeping": (s["collect"] - s["act"] - s["env_step"]) / n,
         "everything else (buffer writes, normalizer, start-up, checkpoints)": (wall - s["train"] - s["collect"]) / n,
     }
-    return {"parts": parts, "wall_ms": wall / n, "env_step_ms": s["env_step"] / n}
+    return {"parts": parts, "wall_ms": wall / n, "env_step_ms": s["env_step"] / n, "tests_ms": tests["s"] / n}
+
+
+def print_breakdown(breakdown: dict, title: str) -> None:
+    print(f"\n## {title}\n")
+    print("| part | ms per cycle | share |")
+    print("| --- | ---: | ---: |")
+    for name, ms in breakdown["parts"].items():
+        print(f"| {name} | {ms:.1f} | {ms / breakdown['wall_ms']:.0%} |")
+    print(f"| whole cycle | {breakdown['wall_ms']:.1f} | 100% |")
+    print(f"| of which the epoch's test episodes, per cycle | {breakdown['tests_ms']:.1f} | "
+          f"{breakdown['tests_ms'] / breakdown['wall_ms']:.0%} |")
 
 
 def whole_runs(epochs: int, cycles: int) -> dict:
@@ -445,29 +475,46 @@ def whole_runs(epochs: int, cycles: int) -> dict:
 
 
 WORKERS = ["env=fetch_push", "budget=paper", "budget.workers=8", "budget.epochs=1", "progress=false"]
+# The 8-worker rows' names: what each runs (herlab's CPU matmuls by oneDNN, or torch's own, MKL for float32).
+TORCH_MATMULS = "float32, torch's matmuls (MKL; herlab before issue 45), 1 thread(s)"
 
 
-def worker_runs(cycles: int) -> dict:
-    """8 emulated workers on FetchPush (16 episodes per cycle in 16 envs, 40 gradient steps on 2048 transitions, 80
-    test episodes): the schedule of the 8-worker presets, at 1 torch thread and at all cores, float32 and bfloat16,
-    and with the 16 envs in subprocesses. Table row -> function returning env steps/s."""
+def torch_matmuls(run):
+    """``run`` with herlab's matmuls left to torch (herlab.precision.ONEDNN off), as herlab computed them before
+    it sent them to oneDNN: the float32 baseline that the oneDNN rows are measured against."""
+    def without_onednn():
+        import herlab.precision
+
+        herlab.precision.ONEDNN = False
+        return run()
+
+    return without_onednn
+
+
+def worker_runs(cycles: int, all_cores: bool = False) -> dict:
+    """8 emulated workers on FetchPush (16 episodes per cycle in 16 envs, 40 gradient steps on 2048 transitions, 160
+    test episodes): the schedule of the 8-worker presets, at 1 torch thread (a campaign lane's setting): float32
+    with torch's own matmuls, float32 and bfloat16 (where the CPU has it natively); with ``all_cores`` also at
+    all cores and with the 16 envs in subprocesses. Table row -> function returning env steps/s."""
     cores = len(os.sched_getaffinity(0))
     base = WORKERS + [f"budget.cycles={cycles}"]
-    runs = {}
     precisions = ("float32", "bfloat16") if native_bfloat16() else ("float32",)
+    runs = {TORCH_MATMULS: torch_matmuls(lambda: herlab_steps_per_s(base + ["algo.precision=float32"], threads=1))}
     for precision in precisions:
-        for threads in sorted({1, cores}):
+        for threads in sorted({1, cores} if all_cores else {1}):
             runs[f"{precision}, {threads} thread(s)"] = (
                 lambda p=precision, t=threads: herlab_steps_per_s(base + [f"algo.precision={p}"], threads=t)
             )
-    runs[f"{precisions[-1]}, {cores} thread(s), vector_env=async"] = lambda: herlab_steps_per_s(
-        base + [f"algo.precision={precisions[-1]}", "vector_env=async"], threads=cores
-    )
+    if all_cores:
+        runs[f"{precisions[-1]}, {cores} thread(s), vector_env=async"] = lambda: herlab_steps_per_s(
+            base + [f"algo.precision={precisions[-1]}", "vector_env=async"], threads=cores
+        )
     return runs
 
 
 def all_runs(epochs: int, cycles: int) -> dict:
-    return {**whole_runs(epochs, cycles), **{f"workers=8: {k}": v for k, v in worker_runs(cycles).items()}}
+    workers = worker_runs(cycles, all_cores=True)
+    return {**whole_runs(epochs, cycles), **{f"workers=8: {k}": v for k, v in workers.items()}}
 
 
 def run_alone(name: str, epochs: int, cycles: int) -> None:
@@ -478,6 +525,65 @@ def run_alone(name: str, epochs: int, cycles: int) -> None:
     print(json.dumps(all_runs(epochs, cycles)[name]()))
 
 
+# Row -> for each of its timed runs, the mean number of other processes running beside it (from CoreSharing).
+SHARED: dict = {}
+
+
+class CoreSharing:
+    """Samples /proc/stat's count of running processes twice a second while a timed run goes on, to tell whether
+    other work shared the cores with it: what is left after the timed run's own process and this sampler is what
+    others ran (Linux only; elsewhere it reports nothing)."""
+
+    def __init__(self) -> None:
+        import threading
+
+        self.samples: list = []
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._sample, daemon=True)
+
+    @staticmethod
+    def running() -> Optional[int]:
+        try:
+            with open("/proc/stat") as f:
+                return next(int(line.split()[1]) for line in f if line.startswith("procs_running"))
+        except (OSError, StopIteration, ValueError):
+            return None
+
+    def _sample(self) -> None:
+        while not self._stop.wait(0.5):
+            count = self.running()
+            if count is not None:
+                self.samples.append(max(0, count - 2))
+
+    def __enter__(self) -> "CoreSharing":
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    @property
+    def others(self) -> Optional[float]:
+        return statistics.mean(self.samples) if self.samples else None
+
+
+def sharing_warnings(rates: dict) -> list:
+    """Lines that say which rows shared the cores with other work, or whose rounds disagree by more than 10%:
+    their numbers are not a quiet machine's speed."""
+    cores = len(os.sched_getaffinity(0))
+    lines = []
+    for row, values in rates.items():
+        others = [o for o in SHARED.get(row, []) if o is not None]
+        if others and max(others) > 0.25:
+            lines.append(f"WARNING: {row}: other processes ran beside it (on average {max(others):.1f} of {cores} "
+                         "cores' worth in its most crowded round): a crowded machine's speed, not a quiet one's")
+        if len(values) > 1 and max(values) > 1.1 * min(values):
+            lines.append(f"WARNING: {row}: its rounds disagree by {max(values) / min(values) - 1:.0%} "
+                         f"({', '.join(f'{v:.1f}' for v in values)}): the machine's speed drifted")
+    return lines
+
+
 def isolated(name: str, epochs: int, cycles: int, blas_threads: int = 1) -> float:
     """env steps/s of one whole run in a fresh process. When all runs shared one long process, SB3's runs there
     were slower than alone (112-123 against 130-137 env steps/s) and herlab's less so, which flattered herlab; a
@@ -485,7 +591,9 @@ def isolated(name: str, epochs: int, cycles: int, blas_threads: int = 1) -> floa
     ``python -m herlab`` sets; this script imports numpy before herlab, so it passes the value in the environment)."""
     command = [sys.executable, __file__, "--run", name, "--epochs", str(epochs), "--cycles", str(cycles)]
     env = dict(os.environ, OPENBLAS_NUM_THREADS=str(blas_threads))
-    out = subprocess.run(command, cwd=REPO, check=True, capture_output=True, text=True, env=env)
+    with CoreSharing() as sharing:
+        out = subprocess.run(command, cwd=REPO, check=True, capture_output=True, text=True, env=env)
+    SHARED.setdefault(name, []).append(sharing.others)
     return float(out.stdout.strip().splitlines()[-1])
 
 
@@ -517,17 +625,45 @@ def sb3_ratio(rates: dict) -> None:
     print(f"\nherlab/sb3 env-steps ratio: {statistics.median(herlab) / statistics.median(sb3):.2f}")
 
 
-def worker_table(cycles: int, rounds: int) -> None:
-    """The 8-emulated-workers table: env steps/s of each :func:`worker_runs` row, as a ratio to float32 on 1 thread."""
-    names = [f"workers=8: {k}" for k in worker_runs(cycles)]
-    median = interleaved_medians({name: lambda n=name: isolated(n, 1, cycles) for name in names}, rounds)
+def worker_table(cycles: int, rounds: int, all_cores: bool = False, breakdown: bool = True) -> None:
+    """The 8-emulated-workers table: env steps/s of each :func:`worker_runs` row, as a ratio to torch's float32
+    matmuls on 1 thread; the bfloat16/float32 ratio; then, with ``breakdown``, where a cycle's time goes in float32
+    and in bfloat16, and the most any bfloat16 update could give."""
+    names = [f"workers=8: {k}" for k in worker_runs(cycles, all_cores)]
+    rates = interleaved_rates({name: lambda n=name: isolated(n, 1, cycles) for name in names}, rounds)
+    median = medians(rates)
     base = median[names[0]]
-    print(f"\n## 8 emulated workers, FetchPush: 1 epoch x {cycles} cycles x (16 episodes, 40 batches of 2048), 80 test "
-          f"episodes, 16 envs, median of {rounds} round(s)\n")
-    print("| run | env steps/s | ratio to float32, 1 thread |")
-    print("| --- | ---: | ---: |")
+    print(f"\n## 8 emulated workers, FetchPush: 1 epoch x {cycles} cycles x (16 episodes, 40 batches of 2048), 160 "
+          f"test episodes, 16 envs, median of {rounds} round(s); {cpu_model()}, torch capability "
+          f"{th.backends.cpu.get_cpu_capability()}\n")
+    print("| run | env steps/s | ratio to torch's float32 matmuls | rounds |")
+    print("| --- | ---: | ---: | --- |")
     for name, value in median.items():
-        print(f"| {name.removeprefix('workers=8: ')} | {value:.1f} | {value / base:.2f}x |")
+        print(f"| {name.removeprefix('workers=8: ')} | {value:.1f} | {value / base:.2f}x | "
+              f"{', '.join(f'{v:.1f}' for v in rates[name])} |")
+    float32, bfloat16 = median.get("workers=8: float32, 1 thread(s)"), median.get("workers=8: bfloat16, 1 thread(s)")
+    print(f"\nfloat32 (oneDNN) / float32 (torch's matmuls), 1 thread: {float32 / base:.2f}x")
+    if bfloat16 is not None:
+        print(f"bfloat16/float32, whole 8-worker run, 1 thread: {bfloat16 / float32:.2f}x "
+              f"({bfloat16 / base:.2f}x torch's float32 matmuls)")
+    for line in sharing_warnings(rates):
+        print(line)
+    if not breakdown:
+        return
+    parts = {}
+    for precision in ("float32", "bfloat16") if bfloat16 is not None else ("float32",):
+        overrides = WORKERS + [f"budget.cycles={cycles}", f"algo.precision={precision}"]
+        parts[precision] = cycle_breakdown(overrides, cycles)
+        print_breakdown(parts[precision], f"where an 8-worker cycle's time goes, {precision}, 1 thread (one run, "
+                                          f"1 epoch x {cycles} cycles, in this process)")
+    wall, updates = parts["float32"]["wall_ms"], parts["float32"]["parts"][GRADIENT_STEPS]
+    print(f"\nceiling: with gradient steps that cost nothing, a float32 cycle would take {wall - updates:.0f} of "
+          f"{wall:.0f} ms: no precision of the updates can make this run more than {wall / (wall - updates):.2f}x "
+          "float32; the rest (env steps, acting, sampling, test episodes) is what a larger ratio would have to cut")
+    if "bfloat16" in parts:
+        bf_updates = parts["bfloat16"]["parts"][GRADIENT_STEPS]
+        print(f"gradient steps per cycle: float32 {updates:.0f} ms, bfloat16 {bf_updates:.0f} ms "
+              f"({updates / bf_updates:.2f}x)")
 
 
 def blas_table(cycles: int, rounds: int) -> None:
@@ -553,7 +689,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="1 epoch x 10 cycles per run, 1 round")
     parser.add_argument("--rounds", type=int, default=None)
-    parser.add_argument("--workers", action="store_true", help="only the 8-emulated-workers table")
+    parser.add_argument("--workers", action="store_true",
+                        help="only the 8-emulated-workers table, its bfloat16/float32 ratio and where its cycles' time "
+                             "goes (full schedule: 50 cycles a run; --quick: 5)")
+    parser.add_argument("--all-cores", action="store_true",
+                        help="with --workers: also the rows at all cores and with the envs in subprocesses")
     parser.add_argument("--blas", action="store_true", help="only numpy's BLAS threads, 1 against all cores")
     parser.add_argument("--ratio", action="store_true", help="only the herlab and SB3 DDPG+HER runs and their ratio")
     parser.add_argument("--run", help=argparse.SUPPRESS)  # internal: one whole run, in the child of isolated()
@@ -565,9 +705,9 @@ def main() -> None:
     th.set_num_threads(1)
     epochs, cycles = (1, 10) if args.quick else (2, 50)
     rounds = args.rounds or (1 if args.quick else 2)
-    worker_cycles = 5 if args.quick else 20
+    worker_cycles = 5 if args.quick else 50  # 50: the presets' full schedule, where the epoch's tests weigh least
     if args.workers:
-        return worker_table(worker_cycles, rounds)
+        return worker_table(worker_cycles, rounds, all_cores=args.all_cores)
     if args.blas:
         return blas_table(worker_cycles, args.rounds or 3)
 
@@ -586,10 +726,12 @@ def main() -> None:
         # n_envs rows collect 4 episodes per cycle (half the updates per env step): no like-for-like SB3 run
         ratio = "—" if "n_envs" in name else f"{value / base:.2f}x"
         print(f"| {name} | {value:.1f} | {ratio} |")
+    for line in sharing_warnings(rates):
+        print(line)
     if args.ratio:
         return sb3_ratio(rates)
 
-    worker_table(worker_cycles, rounds)
+    worker_table(worker_cycles, rounds, all_cores=True, breakdown=False)
 
     costs = update_costs(200 if not args.quick else 50)
     narrow = update_costs(400 if not args.quick else 100, width=8)
@@ -616,13 +758,8 @@ def main() -> None:
     for buffer in ("uniform", "her", "per", "hgr"):
         print(f"| {buffer} | {peak_memory_mb(buffer):,.0f} |")
 
-    breakdown = cycle_breakdown(epochs, cycles)
-    print(f"\n## where a herlab ddpg+her cycle's time goes (one run, {epochs} epoch(s) x {cycles} cycles)\n")
-    print("| part | ms per cycle | share |")
-    print("| --- | ---: | ---: |")
-    for name, ms in breakdown["parts"].items():
-        print(f"| {name} | {ms:.1f} | {ms / breakdown['wall_ms']:.0%} |")
-    print(f"| whole cycle | {breakdown['wall_ms']:.1f} | 100% |")
+    breakdown = cycle_breakdown(schedule(epochs, cycles), epochs * cycles)
+    print_breakdown(breakdown, f"where a herlab ddpg+her cycle's time goes (one run, {epochs} epoch(s) x {cycles} cycles)")
     # The breakdown run's gradient steps at the minimal loop's cost per update (the two costs measured back to back
     # above, so that machine drift between sections cancels), plus the env's own steps in that run.
     gradient_ms = breakdown["parts"][GRADIENT_STEPS] * costs["pytorch"] / costs["herlab"]

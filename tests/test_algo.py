@@ -16,7 +16,7 @@ from herlab.config import AlgoConfig, NoNoiseConfig
 from herlab.env import make_task
 from herlab.noise import Exploration
 
-from conftest import typed_cfg
+from conftest import REPO, typed_cfg
 from helpers import line_episode, line_task
 
 
@@ -544,6 +544,55 @@ def test_bfloat16_keeps_q_values_targets_and_td_errors_at_float32_resolution():
     assert len(th.unique(target)) > 200 and (target - target_exact).abs().max() < 0.05
     td_error = mixed.flip(0) - target  # another row's Q against this row's target
     assert len(th.unique(td_error)) > 200
+
+
+TRAINED_CRITIC = REPO / "tests" / "data" / "fetch_push_critic.pt"
+
+
+def trained_critic_q_and_td(precision: str, q_shift: float = 0.0):
+    """Q(s, a), y and delta of the committed batch under the committed FetchPush critic (tests/data, with the
+    command that made it in make_trained_critic.py), with ``q_shift`` added to the critic's and the target critic's
+    head bias: their hidden layers as trained, their outputs moved to another range of Q."""
+    saved = th.load(TRAINED_CRITIC, weights_only=False)
+    nets = {}
+    for name, width_in, width_out in (("critic", 32, 1), ("critic_target", 32, 1), ("actor_target", 28, 4)):
+        layers = [th.nn.Linear(width_in, 256), th.nn.ReLU(), th.nn.Linear(256, 256), th.nn.ReLU(),
+                  th.nn.Linear(256, 256), th.nn.ReLU(), th.nn.Linear(256, width_out)]
+        net = th.nn.Sequential(*layers, *([th.nn.Tanh()] if name == "actor_target" else []))
+        net.load_state_dict(saved[name])
+        if name != "actor_target":
+            with th.no_grad():
+                net[-1].bias += q_shift
+        nets[name] = net
+    batch = saved["batch"]
+    with th.no_grad():
+        q = herlab.algo.forward(nets["critic"], th.cat([batch["observation"], batch["action"]], 1), precision)
+        next_action = herlab.algo.forward(nets["actor_target"], batch["next_observation"], precision)
+        next_q = herlab.algo.forward(nets["critic_target"], th.cat([batch["next_observation"], next_action], 1),
+                                     precision)
+        low, high = saved["target_bounds"]
+        y = (batch["reward"] + saved["gamma"] * next_q).clamp(low + q_shift, high + q_shift)
+    return q, y, q - y
+
+
+@pytest.mark.parametrize("q_shift", [0.0, -18.0])
+def test_bfloat16_q_and_td_errors_of_a_trained_critic_stay_within_a_bound(q_shift):
+    """Issue 45's check on a trained critic: on the same 1,024 transitions of a FetchPush run (8 workers, float32),
+    Q, y and delta in bfloat16 (hidden layers) against float32, as trained (Q about -2) and with its heads moved
+    to Q about -20. The output layers are float32, so the differences are the hidden layers' rounding alone and
+    the same at -20 as at -2 (a bfloat16 head would round Q = -20 to steps of 0.125)."""
+    q32, y32, delta32 = trained_critic_q_and_td("float32", q_shift)
+    q16, y16, delta16 = trained_critic_q_and_td("bfloat16", q_shift)
+    centre = float(q32.mean())
+    assert abs(centre - (-2.0 + q_shift)) < 1.5  # the range of Q the case is about
+    assert len(th.unique(q16)) > 1000  # no bfloat16 steps in Q
+    # measured on the committed file (epoch 5 of seed 0): largest differences 0.12 (Q), 0.16 (y), 0.10 (delta),
+    # means 0.002-0.004, the same at both ranges; bounds at about 3x those
+    for exact, mixed in ((q32, q16), (y32, y16), (delta32, delta16)):
+        difference = (mixed - exact).abs()
+        assert float(difference.max()) < 0.5 and float(difference.mean()) < 0.01
+    # what bfloat16 changes in the TD errors is a small part of them (measured 11% at -2, 2.5% at -20)
+    assert float((delta16 - delta32).abs().mean()) < 0.3 * float(delta32.abs().mean())
 
 
 def test_float32_forward_is_the_network_itself(monkeypatch):
