@@ -35,6 +35,10 @@ import argparse
 import contextlib
 import json
 import os
+
+# herlab's own setting (herlab/__init__.py), which it can only apply where numpy is not imported yet: this script
+# imports numpy first, and the breakdown runs train in this process
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import statistics
 import subprocess
 import sys
@@ -666,6 +670,63 @@ def worker_table(cycles: int, rounds: int, all_cores: bool = False, breakdown: b
               f"({updates / bf_updates:.2f}x)")
 
 
+UPDATE_CHILD = """
+import json, sys, time
+sys.path.insert(0, {repo!r})
+import torch as th
+import herlab.precision
+from benchmarks.throughput import herlab_config
+from herlab.trainer import Trainer
+herlab.precision.ONEDNN = {onednn!r}
+trainer = Trainer(herlab_config({overrides!r}))
+trainer.run_epoch()  # one cycle's episodes in the buffer, and the normalizer's statistics
+batch = trainer.cfg.budget.update_batch_size
+trainer.agent.train(5, batch)
+times = []
+for _ in range(3):
+    start = time.perf_counter()
+    trainer.agent.train({n}, batch)
+    times.append((time.perf_counter() - start) / {n} * 1000)
+print(json.dumps(times))
+"""
+
+
+def update_ms(precision: str, workers: int, onednn: bool) -> list:
+    """ms per DDPG+HER gradient step on FetchPush (3 x 40 steps after one warm-up cycle, in a fresh process, one
+    torch thread) at ``workers`` x 256 rows, with herlab's oneDNN layers or torch's own."""
+    overrides = ["env=fetch_push", "budget=paper", f"budget.workers={workers}", "budget.epochs=1", "budget.cycles=1",
+                 "progress=false", f"algo.precision={precision}"]
+    code = UPDATE_CHILD.format(repo=str(REPO), onednn=onednn, overrides=overrides, n=40 if workers > 1 else 200)
+    with CoreSharing() as sharing:
+        out = subprocess.run([sys.executable, "-c", code], cwd=REPO, check=True, capture_output=True, text=True,
+                             env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+    SHARED.setdefault(f"{precision}, oneDNN {onednn}, {workers} worker(s)", []).append(sharing.others)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def update_table() -> None:
+    """ms per gradient step at batch 256 (1 worker) and 2048 (8 workers): float32 with torch's matmuls (MKL on the
+    CPU), float32 and bfloat16 through herlab's oneDNN layers, as ratios to the first."""
+    rows = [("float32, torch's matmuls", "float32", False), ("float32 (oneDNN)", "float32", True)]
+    if native_bfloat16():
+        rows.append(("bfloat16 (oneDNN)", "bfloat16", True))
+    print(f"\n## one DDPG+HER gradient step on FetchPush, 1 torch thread; {cpu_model()}, torch capability "
+          f"{th.backends.cpu.get_cpu_capability()}\n")
+    print("| run | ms at batch 256 | ratio | ms at batch 2048 | ratio |")
+    print("| --- | ---: | ---: | ---: | ---: |")
+    base, times = {}, {}
+    for label, precision, onednn in rows:
+        cells = []
+        for workers in (1, 8):
+            times[f"{precision}, oneDNN {onednn}, {workers} worker(s)"] = steps = update_ms(precision, workers, onednn)
+            ms = statistics.median(steps)
+            base.setdefault(workers, ms)
+            cells += [f"{ms:.2f}", f"{base[workers] / ms:.2f}x"]
+        print(f"| {label} | {' | '.join(cells)} |")
+    for line in sharing_warnings(times):
+        print(line)
+
+
 def blas_table(cycles: int, rounds: int) -> None:
     """numpy's OpenBLAS on 1 thread (herlab's setting) against all cores, on the 8-worker run at one torch thread (a
     campaign lane's run; bfloat16 where the CPU has it natively), in interleaved rounds. The difference shows when
@@ -695,6 +756,8 @@ def main() -> None:
     parser.add_argument("--all-cores", action="store_true",
                         help="with --workers: also the rows at all cores and with the envs in subprocesses")
     parser.add_argument("--blas", action="store_true", help="only numpy's BLAS threads, 1 against all cores")
+    parser.add_argument("--updates", action="store_true",
+                        help="only the cost of one gradient step at batch 256 and 2048, by matmul path and precision")
     parser.add_argument("--ratio", action="store_true", help="only the herlab and SB3 DDPG+HER runs and their ratio")
     parser.add_argument("--run", help=argparse.SUPPRESS)  # internal: one whole run, in the child of isolated()
     parser.add_argument("--epochs", type=int, help=argparse.SUPPRESS)
@@ -710,6 +773,8 @@ def main() -> None:
         return worker_table(worker_cycles, rounds, all_cores=args.all_cores)
     if args.blas:
         return blas_table(worker_cycles, args.rounds or 3)
+    if args.updates:
+        return update_table()
 
     print(f"CPU: {cpu_model()}, torch capability {th.backends.cpu.get_cpu_capability()}; bfloat16 rows "
           + ("included (native bfloat16)" if native_bfloat16() else "left out: no native bfloat16 on this CPU"))

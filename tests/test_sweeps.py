@@ -359,6 +359,31 @@ def test_two_lanes_run_each_queued_command_once_and_log_its_exit_status(tmp_path
     assert len(done.read_text().split()) == 6
 
 
+@pytest.mark.parametrize("native", [0, 1])
+def test_a_lane_on_a_cpu_without_native_bfloat16_leaves_bfloat16_lines_to_others(tmp_path, native):
+    """The lane asks herlab.precision.native_bfloat16 through the python on PATH; a stand-in answers for the CPU."""
+    import subprocess
+
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "python").write_text(f"#!/bin/sh\necho {native}\n")
+    (bin_dir / "python").chmod(0o755)
+    done = tmp_path / "done.txt"
+    queue = tmp_path / "queue.txt"
+    queue.write_text(f"echo float32 >> {done} # algo.precision=float32\n"
+                     f"echo bfloat16 >> {done} # algo.precision=bfloat16\n")
+    lane = subprocess.run([str(REPO / "sweeps" / "lane.sh"), str(queue)], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=60, env=dict(os.environ, PATH=f"{bin_dir}:{os.environ['PATH']}"))
+    assert lane.returncode == 0
+    taken = (tmp_path / "queue.txt.taken").read_text().split()
+    if native:
+        assert done.read_text().split() == ["float32", "bfloat16"] and taken == ["1", "2"]
+        assert "skip line" not in lane.stderr
+    else:
+        assert done.read_text().split() == ["float32"] and taken == ["1"]  # line 2 stays for a native lane
+        assert "skip line 2: algo.precision=bfloat16 needs a CPU with native bfloat16" in lane.stderr
+
+
 def test_collect_copies_run_folders_without_checkpoints_and_prints_each_status(tmp_path):
     import subprocess
 
