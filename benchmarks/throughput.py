@@ -17,6 +17,8 @@ Everything runs with one torch thread, except the 8-worker rows that say otherwi
    bfloat16/float32 ratio of the whole run and where an 8-worker cycle's time goes in each precision, with the
    most any update precision could give; every table warns of rows that shared the cores with other work or whose
    rounds disagree. `--blas` compares numpy's BLAS on 1 thread, herlab's setting, with all cores.
+   `--updates` runs only the cost of one gradient step at batch 256 and 2048 (float32 by torch's matmuls, float32
+   and bfloat16 by herlab's oneDNN layers), each in a fresh process.
 2. The cost of one gradient update (DDPG, batch 256): herlab, SB3, and a minimal PyTorch loop of the same networks
    (the practical limit), and the FLOP-bound time from a matmul benchmark of the same sizes; the same with 3x8
    nets, where what is measured is each implementation's own cost per step.

@@ -70,8 +70,8 @@ class OneDNNLinear(th.autograd.Function):
     """
 
     @staticmethod
-    def forward(ctx, x: th.Tensor, weight: th.Tensor, bias: th.Tensor, relu: bool) -> th.Tensor:
-        w, b = weight.to(x.dtype), bias.to(x.dtype)
+    def forward(ctx, x: th.Tensor, weight: th.Tensor, bias: Optional[th.Tensor], relu: bool) -> th.Tensor:
+        w, b = weight.to(x.dtype), None if bias is None else bias.to(x.dtype)
         y = _onednn_linear(x, w, b, "relu" if relu else "none")
         ctx.relu = relu
         ctx.save_for_backward(x, w, y if relu else None)

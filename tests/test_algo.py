@@ -546,6 +546,16 @@ def test_bfloat16_keeps_q_values_targets_and_td_errors_at_float32_resolution():
     assert len(th.unique(td_error)) > 200
 
 
+def test_onednn_linear_without_a_bias():
+    x = th.randn(64, 40, requires_grad=True)
+    weight = th.randn(24, 40, requires_grad=True)
+    herlab.precision.OneDNNLinear.apply(x, weight, None, True).square().sum().backward()
+    ref_x, ref_w = x.detach().requires_grad_(True), weight.detach().requires_grad_(True)
+    th.relu(th.nn.functional.linear(ref_x, ref_w)).square().sum().backward()
+    th.testing.assert_close(x.grad, ref_x.grad, rtol=1e-5, atol=1e-4)
+    th.testing.assert_close(weight.grad, ref_w.grad, rtol=1e-5, atol=1e-4)
+
+
 TRAINED_CRITIC = REPO / "tests" / "data" / "fetch_push_critic.pt"
 
 
