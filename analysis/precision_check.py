@@ -7,7 +7,8 @@ resampled with replacement apart from the other's; 10,000 resamples; numpy gener
 0.9: the first epoch, counted from 1, whose test success reaches the threshold (``epochs + 1`` for a run that never
 does), the median over each arm's runs. Equal when the interval lies inside [-margin, margin] and both medians
 differ by at most one epoch; where the interval is wider than the margin allows (2 x margin) and an arm has fewer
-than ``MAX_SEEDS`` runs, the verdict is "add seeds"; otherwise "not equal".
+than ``MAX_SEEDS`` runs, the verdict is "add seeds"; otherwise "not equal". With fewer than ``MIN_SEEDS`` runs in an
+arm there is no verdict yet (the numbers are printed all the same).
 
 Prints the verdict and writes ``verdict.md`` (``--out``, default RUNS_DIR/../verdict.md); exit 0 when it could be
 computed, 2 on bad input (a path without runs, an arm missing, a run with fewer epochs than asked).
@@ -28,7 +29,8 @@ from analysis.stats import FLOAT_TOLERANCE
 
 ARMS = ("float32", "bfloat16")
 THRESHOLDS = (0.5, 0.9)
-MAX_SEEDS = 10  # the registered test adds seeds up to 10 per arm before it decides
+MIN_SEEDS = 5  # the registered test decides nothing on fewer seeds per arm
+MAX_SEEDS = 10  # ... and adds seeds up to 10 per arm before it decides
 RESAMPLES = 10_000
 
 
@@ -85,6 +87,8 @@ class Verdict:
 
     @property
     def decision(self) -> str:
+        if min(len(s) for s in self.seeds.values()) < MIN_SEEDS:
+            return f"none yet: fewer than {MIN_SEEDS} seeds in an arm"
         if self.interval_inside and self.epochs_agree:
             return "equal"
         too_wide = self.interval[1] - self.interval[0] > 2 * self.margin

@@ -69,6 +69,12 @@ def test_a_wide_interval_asks_for_more_seeds_then_decides_at_ten(tmp_path):
     assert "**Verdict: not equal.**" in text  # as wide at 10 seeds: decided, not shown equal
 
 
+def test_fewer_than_five_seeds_an_arm_decide_nothing(tmp_path):
+    curve = np.array([0.1, 0.5, 0.9])
+    code, text = verdict(tmp_path, [curve] * 4, [curve] * 5)
+    assert code == 0 and "**Verdict: none yet: fewer than 5 seeds in an arm.**" in text
+
+
 def test_bad_input_is_refused_before_a_verdict_is_written(tmp_path, capsys):
     arm_runs(tmp_path / "runs", "float32", [np.array([0.1, 0.2])])
     assert main([str(tmp_path / "runs"), "--epochs", "2"]) == 2
