@@ -49,7 +49,7 @@ VERSIONED_PACKAGES = ("herlab", "torch", "numpy", "stable-baselines3", "gymnasiu
                       "hydra-core")
 # What a segment of a run (its start, each resume) ran on: a run repeats digit for digit only where all of these
 # and the versions are the same.
-SEGMENT_KEYS = ("cpu", "cpu_capability", "torch_threads", "device")
+SEGMENT_KEYS = ("cpu", "cpu_capability", "torch_threads", "device", "matmuls")
 CONFIG_COPY = "config.yaml"
 LOCK = "run.lock"
 # What an unfinished run that cannot continue is told to type: such a run is marked failed (or its run.json is
@@ -142,11 +142,15 @@ def cpu_model() -> str:
 
 def segment(cfg) -> dict:
     """What this session of a run trains on: the CPU, torch's CPU capability (the kernels it picks), the torch
-    threads and the device."""
+    threads, the device and whose matmuls the train step runs (``onednn``: herlab's oneDNN layers on a CPU;
+    ``torch``: torch's own), which decide the last digits of a run."""
     import torch  # here, not at the top: analysis reads run folders without torch
 
+    from herlab.precision import ONEDNN
+
+    matmuls = "onednn" if ONEDNN and str(cfg.device).startswith("cpu") else "torch"
     return {"cpu": cpu_model(), "cpu_capability": torch.backends.cpu.get_cpu_capability(),
-            "torch_threads": cfg.torch_threads, "device": cfg.device}
+            "torch_threads": cfg.torch_threads, "device": cfg.device, "matmuls": matmuls}
 
 
 def _now() -> str:
@@ -268,6 +272,7 @@ class RunFolder:
             "epochs": cfg.budget.epochs,
             "epochs_completed": 0,
             "seed": cfg.seed,
+            "precision": cfg.algo.precision,
             **segment(cfg),
             "commit": git_commit(),
             "config_hash": digest,

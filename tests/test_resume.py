@@ -174,6 +174,7 @@ def test_run_json_records_the_machine_of_every_segment_and_a_resume_on_another_c
     assert run_cli(args, cwd=tmp_path).returncode == 0
     info = json.loads((folder / "run.json").read_text())
     assert info["cpu"] and info["cpu_capability"] == th.backends.cpu.get_cpu_capability()
+    assert info["precision"] == "float32" and info["matmuls"] == "onednn"  # herlab's CPU layers (herlab.precision)
     assert info["versions"]["numpy"] == np.__version__ and info["versions"]["mujoco"]
     assert info["commit"] is None or len(info["commit"].split("+")[0]) == 40
     info["cpu"] = "Another CPU"  # as if the run had started on another machine
