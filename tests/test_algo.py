@@ -587,21 +587,22 @@ def trained_critic_q_and_td(precision: str, q_shift: float = 0.0):
 
 @pytest.mark.parametrize("q_shift", [0.0, -18.0])
 def test_bfloat16_q_and_td_errors_of_a_trained_critic_stay_within_a_bound(q_shift):
-    """Issue 45's check on a trained critic: on the same 1,024 transitions of a FetchPush run (8 workers, float32),
-    Q, y and delta in bfloat16 (hidden layers) against float32, as trained (Q about -2) and with its heads moved
-    to Q about -20. The output layers are float32, so the differences are the hidden layers' rounding alone and
-    the same at -20 as at -2 (a bfloat16 head would round Q = -20 to steps of 0.125)."""
+    """Issue 45's check on a trained critic: on the same 1,024 transitions of a FetchPush run (8 workers, float32,
+    the registered test's seed 0 after 15 epochs, test success 0.88), Q, y and delta in bfloat16 (hidden layers)
+    against float32, as trained (Q about -2) and with its heads moved to Q about -20. The output layers are
+    float32, so the differences are the hidden layers' rounding alone and the same at -20 as at -2 (a bfloat16 head
+    would round Q = -20 to steps of 0.125)."""
     q32, y32, delta32 = trained_critic_q_and_td("float32", q_shift)
     q16, y16, delta16 = trained_critic_q_and_td("bfloat16", q_shift)
     centre = float(q32.mean())
     assert abs(centre - (-2.0 + q_shift)) < 1.5  # the range of Q the case is about
     assert len(th.unique(q16)) > 1000  # no bfloat16 steps in Q
-    # measured on the committed file (epoch 5 of seed 0): largest differences 0.12 (Q), 0.16 (y), 0.10 (delta),
-    # means 0.002-0.004, the same at both ranges; bounds at about 3x those
+    # measured on the committed file (seed 0 after its 15 epochs, Q from -24.7 to 0.2 as trained): largest
+    # differences 0.18 (Q), 0.20 (y), 0.16 (delta), means 0.005-0.008, the same at both ranges; bounds near 3x
     for exact, mixed in ((q32, q16), (y32, y16), (delta32, delta16)):
         difference = (mixed - exact).abs()
-        assert float(difference.max()) < 0.5 and float(difference.mean()) < 0.01
-    # what bfloat16 changes in the TD errors is a small part of them (measured 11% at -2, 2.5% at -20)
+        assert float(difference.max()) < 0.5 and float(difference.mean()) < 0.025
+    # what bfloat16 changes in the TD errors is a small part of them (measured 7% at -2, 4% at -20)
     assert float((delta16 - delta32).abs().mean()) < 0.3 * float(delta32.abs().mean())
 
 

@@ -19,7 +19,9 @@ from analysis.tables import results_table
 
 REPO = Path(__file__).resolve().parent.parent
 RESULTS = REPO / "results"
-PRESETS = sorted(p.parent.name for p in RESULTS.glob("*/runs"))
+# results/<preset>/ and the checks kept inside one (results/precision_check/registered/): every folder with runs/
+PRESETS = sorted(str(p.parent.relative_to(RESULTS)) for p in RESULTS.glob("**/runs")
+                 if "runs" not in p.parent.relative_to(RESULTS).parts)
 ALLOWED_SUFFIXES = {".csv", ".yaml", ".json", ".png", ".pdf", ".md", ".tex", ".gif"}
 MAX_FILE_BYTES = 2 * 2**20
 
