@@ -19,7 +19,9 @@ a second process on it is refused at once):
   is refused with a one-line message, and an unfinished run is marked failed with it.
 
 ``restart=true`` discards what the folder holds (metrics.csv, checkpoint.pt, run.json, herlab's config.yaml) and
-trains the run from scratch (``restart=failed``: only when its run failed, so a sweep retrains just its failed runs): what each of those messages tells the user to type.
+trains the run from scratch (``restart=failed``: only when its run failed or its run.json cannot be read, so a
+sweep retrains just those runs): what the messages of an unfinished run tell the user to type; a completed run whose
+extension is refused keeps its status and is told ``restart=true``.
 """
 
 from __future__ import annotations
