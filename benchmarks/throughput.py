@@ -37,10 +37,6 @@ import argparse
 import contextlib
 import json
 import os
-
-# herlab's own setting (herlab/__init__.py), which it can only apply where numpy is not imported yet: this script
-# imports numpy first, and the breakdown runs train in this process
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import statistics
 import subprocess
 import sys
@@ -49,12 +45,16 @@ import time
 from pathlib import Path
 from typing import Optional
 
-import numpy as np
-import torch as th
-from omegaconf import OmegaConf
+# herlab's own setting (herlab/__init__.py), which it can only apply where numpy is not imported yet: this script
+# imports numpy first, and the breakdown runs train in this process
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from herlab.precision import native_bfloat16
-from herlab.run_folder import cpu_model
+import numpy as np  # noqa: E402
+import torch as th  # noqa: E402
+from omegaconf import OmegaConf  # noqa: E402
+
+from herlab.precision import native_bfloat16  # noqa: E402
+from herlab.run_folder import cpu_model  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
