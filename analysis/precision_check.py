@@ -25,7 +25,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from analysis.runs import PRECISION_KEY, load_runs
-from analysis.stats import FLOAT_TOLERANCE
+from analysis.stats import steps_to_threshold
 
 ARMS = ("float32", "bfloat16")
 THRESHOLDS = (0.5, 0.9)
@@ -53,8 +53,8 @@ class ArmRuns:
 
 def epochs_to(curve: np.ndarray, threshold: float) -> int:
     """The first epoch (counted from 1) whose success reaches ``threshold``; len(curve) + 1 when none does."""
-    reached = np.flatnonzero(np.asarray(curve) >= threshold - FLOAT_TOLERANCE)
-    return int(reached[0]) + 1 if reached.size else len(curve) + 1
+    epoch = steps_to_threshold(np.arange(1, len(curve) + 1), curve, threshold)
+    return int(epoch) if epoch is not None else len(curve) + 1
 
 
 def difference_interval(x: np.ndarray, y: np.ndarray, resamples: int = RESAMPLES, seed: int = 0,
