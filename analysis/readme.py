@@ -32,6 +32,8 @@ FILE_NOTES = {
     "aggregate_metrics.md": "the same (Markdown)",
     "reference.csv": "herlab beside the seed's own numbers (--reference), each scored by the seed's measure",
     "reference.md": "the same (Markdown, display names)",
+    "peer.csv": "herlab's epochs and env steps to each threshold beside a peer's read off its figure (--peer)",
+    "peer.md": "the same (Markdown, display names)",
     "summary.md": "the command, and every run left out (failed, running, incomplete) or counted once, with why",
     "README.md": "this page",
 }
@@ -51,7 +53,7 @@ def display_named(shown, labels: Mapping[str, str] = ()):
 
 def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth: int,
                  labels_path: Optional[Path], reps: int, default_reps: int, vs: Sequence[str] = (),
-                 reference_path: Optional[Path] = None) -> str:
+                 reference_path: Optional[Path] = None, peer_path: Optional[Path] = None) -> str:
     """The command that writes this report again (options left at their defaults are not repeated, but --x and
     --band are always said)."""
     parts = ["python -m analysis", *map(str, inputs), f"--x {x}", f"--band {band}"]
@@ -68,6 +70,8 @@ def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth
     parts += [f"--vs {key}" for key in vs]
     if reference_path is not None:
         parts.append(f"--reference {reference_path}")
+    if peer_path is not None:
+        parts.append(f"--peer {peer_path}")
     return " ".join(parts)
 
 
@@ -94,7 +98,8 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                 aggregate: Optional[AggregateFiles], results_markdown: Optional[str],
                 written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "",
                 final_markdown: Optional[str] = None, reference_markdown: Optional[str] = None,
-                reference_source: Optional[str] = None) -> str:
+                reference_source: Optional[str] = None, peer_markdown: Optional[str] = None,
+                peer_source: Optional[str] = None) -> str:
     """``against``: each --vs key's table in Markdown (its figure is in ``out``); ``final_markdown``: the
     final_success table."""
     left_out: Dict[str, int] = {}
@@ -138,6 +143,11 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
             lines += [f"### herlab beside {reference_source} ([reference.md](reference.md))", "",
                       "Each of herlab's cells scored by the seed's own measure; the last column: herlab's episodes as a "
                       "share of the seed's.", "", reference_markdown, ""]
+        if peer_markdown:
+            lines += [f"### Learning speed beside a peer: {peer_source} ([peer.md](peer.md))", "",
+                      "Epochs trained (from 1) until the median curve over seeds first reaches each test success, "
+                      "and the env steps they took (all workers); the peer's values are read off its figure, to "
+                      "about an epoch.", "", peer_markdown, ""]
         if final_markdown:
             lines += ["### Final success per variant and env ([final_success.md](final_success.md))", "",
                       final_markdown, ""]

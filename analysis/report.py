@@ -43,6 +43,10 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
     parser.add_argument("--reference", type=Path, default=None, metavar="FILE.yaml",
                         help="a seed's own numbers (analysis/references/PRESET.yaml): reference.md puts herlab's "
                              "runs beside them, each scored by the seed's measure, with the share of its budget")
+    parser.add_argument("--peer", type=Path, default=None, metavar="FILE.yaml",
+                        help="a peer reproduction's epochs to success thresholds, read off its figure "
+                             "(analysis/references/peers/her_pytorch.yaml): peer.md puts herlab's median curve's epochs and "
+                             "env steps to the same thresholds beside them")
     parser.add_argument("--mixed-precision", action="store_true",
                         help="compare arms whose runs trained in different algo.precision values (refused without "
                              "it); every arm's label then names its precision")
@@ -59,6 +63,14 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
 
         try:
             args.reference = load_reference(args.reference)
+        except ReferenceError as err:
+            parser.error(str(err))
+    if args.peer is not None:
+        from analysis.peer import load_peer
+        from analysis.reference import ReferenceError
+
+        try:
+            args.peer = load_peer(args.peer)
         except ReferenceError as err:
             parser.error(str(err))
     return args
@@ -153,7 +165,7 @@ def write_final_against(included, key: str, out: Path, band: str, final: Final, 
 
 def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, inputs: Sequence[Path],
                  smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0,
-                 vs: Sequence[str] = (), reference=None) -> List[Path]:
+                 vs: Sequence[str] = (), reference=None, peer=None) -> List[Path]:
     """Write the report folder; returns the files written. ``labels``: a --labels path or a mapping of display
     names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS); ``vs``: keys to draw
     final success against (checked first with :func:`check_vs_keys`)."""
@@ -174,7 +186,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
     written.append(out / "runs.csv")
 
     included = table[table.status == "completed"]
-    results = shown = improvement = aggregate = final_markdown = reference_markdown = None
+    results = shown = improvement = aggregate = final_markdown = reference_markdown = peer_markdown = None
     order: List[str] = []
     against: Dict[str, str] = {}  # --vs key -> its table in Markdown
     curve_caption = ""
@@ -224,9 +236,20 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
                 figures.display_names(list(reference_frame.variant), names)))
             (out / "reference.md").write_text(reference_markdown)
             written += [out / "reference.csv", out / "reference.md"]
+        if peer is not None:
+            from analysis.peer import peer_display, peer_table
+
+            peer_frame = peer_table(included, {str(run.folder): run.config for run in run_set.included}, peer)
+            peer_frame.to_csv(out / "peer.csv", index=False)
+            peer_markdown = to_markdown(peer_display(
+                peer_frame, {e: figures.env_display(str(e), names) for e in set(peer_frame.env)},
+                figures.display_names(list(dict.fromkeys(peer_frame.variant)), names)))
+            (out / "peer.md").write_text(peer_markdown)
+            written += [out / "peer.csv", out / "peer.md"]
     summary = out / "summary.md"
     command = command_text(inputs, x, band, final, smooth, labels_path, reps, DEFAULT_REPS, vs,
-                           reference.path if reference is not None else None)
+                           reference.path if reference is not None else None,
+                           peer.path if peer is not None else None)
     summary.write_text(summary_text(run_set, command, x, band, final, results, shown, written + [summary]))
     written.append(summary)
 
@@ -241,7 +264,8 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
         to_markdown(shown) if shown is not None else None,
         written + [readme], against=against, against_caption=figures.final_against_subtitle(band),
         final_markdown=final_markdown, reference_markdown=reference_markdown,
-        reference_source=reference.source if reference is not None else None))
+        reference_source=reference.source if reference is not None else None, peer_markdown=peer_markdown,
+        peer_source=peer.source if peer is not None else None))
     written.append(readme)
     return written
 
@@ -335,7 +359,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     out = args.out or args.paths[0] / "report"
     try:
         written = write_report(run_set, out, args.x, args.band, args.final, args.paths, smooth=args.smooth,
-                               labels=args.labels, reps=args.bootstrap_reps, vs=args.vs, reference=args.reference)
+                               labels=args.labels, reps=args.bootstrap_reps, vs=args.vs, reference=args.reference,
+                               peer=args.peer)
     except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
         print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
         return 2

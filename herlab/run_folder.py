@@ -100,11 +100,19 @@ def config_hash(cfg) -> str:
     return _digest(_result_values(cfg))
 
 
+# Budget keys that say how long a run trains and how its end is tested, not how it trains: runs that differ only in
+# them are one run, stopped earlier or later (budget.final_test_episodes runs after the last epoch, on the policy
+# the checkpoint holds).
+NON_IDENTITY_BUDGET_KEYS = ("epochs", "final_test_episodes")
+
+
 def identity_hash(cfg) -> str:
-    """:func:`config_hash` without ``budget.epochs``: two configs with the same identity are the same run trained
-    for more or fewer epochs, so a finished run can be continued to more epochs in its own folder."""
+    """:func:`config_hash` without :data:`NON_IDENTITY_BUDGET_KEYS`: two configs with the same identity are the
+    same run trained for more or fewer epochs (or its final policy tested by another number of episodes), so a
+    finished run can be continued, or given its final test, in its own folder. A run with no final test hashes as
+    it did before the final test was left out of the identity (its key is left out at 0 anyway, ADDED_KEYS)."""
     values = _result_values(cfg)
-    values["budget"] = {k: v for k, v in values["budget"].items() if k != "epochs"}
+    values["budget"] = {k: v for k, v in values["budget"].items() if k not in NON_IDENTITY_BUDGET_KEYS}
     return _digest(values)
 
 

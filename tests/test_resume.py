@@ -152,6 +152,29 @@ def test_a_finished_run_is_extended_to_more_epochs(tmp_path):
     assert "epochs: 3" in (folder / "config.yaml").read_text()
 
 
+def test_a_finished_run_is_given_its_final_test_in_its_own_folder(tmp_path):
+    # budget.final_test_episodes runs after the last epoch, so a run without one is the same run: a later command
+    # with it (and the same or more epochs) continues that run from its checkpoint instead of refusing the folder
+    folder = tmp_path / "run"
+    args = ["budget=tiny", f"hydra.run.dir={folder}"]
+    assert run_cli(args, cwd=tmp_path).returncode == 0
+    before = (folder / "metrics.csv").read_text()
+    tested = run_cli(args + ["budget.final_test_episodes=4"], cwd=tmp_path)
+    assert tested.returncode == 0, tested.stderr[-2000:]
+    assert "final policy over 4 test episodes" in tested.stdout
+    assert (folder / "metrics.csv").read_text() == before  # no epoch trained again
+    info = json.loads((folder / "run.json").read_text())
+    assert info["status"] == "completed" and info["epochs_completed"] == 2 and info["final_test"]["episodes"] == 4
+    # the same final test as a run that had it from the start
+    train(typed_cfg(["budget=tiny", "budget.final_test_episodes=4", "progress=false"]), tmp_path / "clean")
+    clean = json.loads((tmp_path / "clean" / "run.json").read_text())
+    assert info["final_test"] == clean["final_test"] and info["identity_hash"] == clean["identity_hash"]
+    extended = run_cli(args + ["budget.final_test_episodes=4", "budget.epochs=3"], cwd=tmp_path)
+    assert extended.returncode == 0, extended.stderr[-2000:]
+    info = json.loads((folder / "run.json").read_text())
+    assert info["epochs_completed"] == 3 and info["final_test"]["episodes"] == 4
+
+
 def test_each_resume_records_its_threads_and_device(tmp_path):
     folder = tmp_path / "run"
     args = ["budget=tiny", f"hydra.run.dir={folder}", "device=cpu"]

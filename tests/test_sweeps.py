@@ -255,13 +255,13 @@ def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
 
 
 @pytest.mark.parametrize("preset,overrides,workers,epochs,precision", [
-    ("her_vs_ddpg", ["env=fetch_reach"], 1, 50, "float32"),  # seed 004: Reach in one thread
-    ("her_vs_ddpg", ["env=fetch_push", "buffer=uniform"], 8, 50, "float32"),  # ... the others in eight
+    ("her_vs_ddpg", ["env=fetch_reach"], 1, 10, "float32"),  # seed 004: Reach in one thread
+    ("her_vs_ddpg", ["env=fetch_push", "buffer=uniform"], 8, 30, "float32"),  # ... the others in eight
     ("her_vs_ddpg", ["env=fetch_slide"], 8, 50, "float32"),
     ("her_vs_ddpg", ["env=fetch_pick_and_place"], 8, 50, "float32"),
-    ("strategies", ["strategy=final"], 8, 50, "float32"),  # the HER paper's 8 workers
-    ("k", ["k=16"], 8, 50, "float32"),
-    ("shaped", ["env=fetch_push_dense", "buffer=uniform"], 8, 50, "float32"),
+    ("strategies", ["strategy=final"], 8, 30, "float32"),  # the HER paper's 8 workers
+    ("k", ["k=16"], 8, 30, "float32"),
+    ("shaped", ["env=fetch_push_dense", "buffer=uniform"], 8, 30, "float32"),
     ("per_vs_her", ["env=fetch_slide", "buffer=per"], 1, 200, "float32"),  # seed 002: one worker, 200 epochs
     ("noise_algo", ["noise=ou", "algo=td3"], 1, 200, "float32"),
     ("hgr", ["env=fetch_push"], 1, 300, "float32"),
@@ -269,13 +269,24 @@ def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
     ("single_goal", ["env.n_bits=30"], 8, 50, "float32"),
     ("k", ["budget=tiny"], 1, 2, "float32"),  # a smoke test stays tiny
     ("per_vs_her", ["budget=tiny"], 1, 2, "float32"),
-    ("k", ["budget.workers=2"], 2, 50, "float32"),  # the command line beats the preset
+    ("k", ["budget.workers=2"], 2, 30, "float32"),  # the command line beats the preset
 ])
 def test_presets_run_their_seeds_worker_counts_and_precision(preset, overrides, workers, epochs, precision):
     """Each preset's workers, epochs and precision: float32 everywhere, until float32 and the fixed bfloat16 are
     shown to learn alike (the 8-worker presets' committed runs trained in bfloat16 with a bfloat16 Q head)."""
     cfg = typed_cfg([f"+sweep={preset}", *overrides])
     assert (cfg.budget.workers, cfg.budget.epochs, cfg.algo.precision) == (workers, epochs, precision)
+
+
+@pytest.mark.parametrize("preset,overrides", [
+    ("her_vs_ddpg", ["env=fetch_reach"]), ("her_vs_ddpg", ["env=fetch_slide", "buffer=uniform"]),
+    ("strategies", ["strategy=random"]), ("k", ["k=8"]), ("shaped", ["env=fetch_push_dense"]),
+])
+def test_her_paper_presets_test_their_final_policy_over_50_episodes(preset, overrides):
+    """The HER paper's experiments report the final policy over 50 test episodes (run.json final_test), which
+    budget=tiny, a smoke test, leaves out."""
+    assert typed_cfg([f"+sweep={preset}", *overrides]).budget.final_test_episodes == 50
+    assert typed_cfg([f"+sweep={preset}", *overrides, "budget=tiny"]).budget.final_test_episodes == 0
 
 
 CAMPAIGN = [line for line in (REPO / "sweeps" / "campaign.txt").read_text().splitlines()
