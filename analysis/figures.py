@@ -33,7 +33,10 @@ SEED_MARKS = ("dotted line: the seed's budget; star: the seed's number there, by
               "beyond herlab's is named top left, its star on the right edge)")
 STAR_GAP = 0.03  # stars of one budget closer than this in success rate are drawn side by side
 BEYOND = 1.5  # a seed's budget more than this many times the x axis is named, not drawn to scale
-FEW_SEEDS = 3  # up to this many seeds a band says little: the runs themselves are drawn
+FEW_SEEDS = 3  # up to this many seeds a band says little: the runs themselves are drawn (unless --runs band)
+STAR_INSET = 7  # points: a star on the right edge is drawn this far inside it, whole
+FINAL_TEST_MARKS = "diamond: each run's final policy over its final test episodes (run.json final_test)"
+RUN_VIEWS = ("lines", "band")
 DPI = 150
 
 LINE_STYLES = ("-", "--", ":", "-.")
@@ -348,14 +351,18 @@ def env_panels(n_envs: int, legend_labels: Sequence[str], ylabel: str):
 
 def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth: int = 1,
                          labels: Mapping[str, str] = (), order: Optional[Sequence[str]] = None,
-                         styles: Optional[Dict[str, dict]] = None, marks: Sequence[dict] = ()) -> List[Path]:
+                         styles: Optional[Dict[str, dict]] = None, marks: Sequence[dict] = (),
+                         runs: str = "lines") -> List[Path]:
     """Test success per env (a panel each) and variant (a line each): the median (``band="iqr"``) or mean
-    (``"ci"``) over seeds; for a variant with at most FEW_SEEDS seeds its runs as thin lines, else a band (25–75%
-    of runs, or the 95% bootstrap CI of the mean). ``smooth`` > 1: each run's moving average over that many
-    evaluations first. ``marks`` (analysis.tables.reference_marks): the seed's budget as a dotted line on its env's
-    panel, and its number there as a star in the colour of each variant it is of. The title says which statistic
-    is drawn; the legend gives each variant's number of seeds. Writes ``out_stem``.png and .pdf; returns their
-    paths."""
+    (``"ci"``) over seeds; with ``runs="lines"`` a variant with at most FEW_SEEDS seeds has its runs as thin
+    lines, else a band (25–75% of runs, or the 95% bootstrap CI of the mean); ``runs="band"``: every variant of
+    two or more seeds as its centre and band, so that arms whose runs cross stay apart. ``smooth`` > 1: each run's
+    moving average over that many evaluations first. Each run's final policy test (``curves``' final_tests), where
+    it has one, is a hollow diamond at the run's last x: the measure of a final-test table, over other episodes
+    than the curve's evaluations. ``marks`` (analysis.tables.reference_marks): the seed's budget as a dotted line
+    on its env's panel, and its number there as a star in the colour of each variant it is of, inside the axes.
+    The title says what is drawn; the legend gives each variant's number of seeds. Writes ``out_stem``.png and
+    .pdf; returns their paths."""
     envs = sorted({env for env, _ in curves}, key=natural_sort_key)
     order = list(order) if order is not None else variant_order([v for _, v in curves])
     styles = styles or variant_styles(order)
@@ -364,7 +371,7 @@ def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth
     seeds = {v: [curves[(e, v)]["success"].shape[0] for e in envs if (e, v) in curves] for v in present}
     fig, panels, legend = env_panels(len(envs), [f"{names[v]} ({seeds_text(seeds[v])})" for v in present],
                                      "test success rate")
-    drew_runs = drew_band = drew_marks = False
+    drew_runs = drew_band = drew_marks = drew_tests = False
     for env, ax in zip(envs, panels):
         centres = {}
         for position, variant in enumerate(present):
@@ -375,23 +382,29 @@ def plot_learning_curves(curves: dict, out_stem: Path, x: str, band: str, smooth
             centre, low, high = centre_and_band(success, band)
             style = styles[variant]
             n = success.shape[0]
-            if 1 < n <= FEW_SEEDS:
+            if 1 < n <= FEW_SEEDS and runs == "lines":
                 for run in success:
                     ax.plot(xs, run, lw=0.8, alpha=0.45, color=style["color"], linestyle=style["linestyle"])
                 drew_runs = True
-            elif n > FEW_SEEDS:
+            elif n > 1:
                 ax.fill_between(xs, low, high, color=style["color"], alpha=0.18, lw=0)
                 drew_band = True
             ax.plot(xs, centre, lw=2, color=style["color"], linestyle=style["linestyle"], marker=style["marker"],
                     markersize=5, markevery=_markevery(len(xs), position, len(present)))
             centres[variant] = (xs, centre)
+            tested = np.isfinite(curve.get("final_tests", np.array([])))
+            if tested.any():
+                ax.plot(np.asarray(curve["final_x"])[tested], np.asarray(curve["final_tests"])[tested],
+                        linestyle="none", marker="D", markersize=6, markerfacecolor="none", markeredgewidth=1.3,
+                        color=style["color"], zorder=4)
+                drew_tests = True
         drew_marks = _draw_marks(ax, [m for m in marks if m["env"] == env], styles, x) or drew_marks
         ax.set_title(env_display(env, labels))
         _note_coinciding(ax, coinciding(centres), names)
         format_x_axis(ax, x)
     legend.draw(fig, [_handle(styles[v]) for v in present])
     _title(fig, *learning_curve_title(band, smooth, drew_runs, drew_band,
-                                      all(max(n) == 1 for n in seeds.values()), drew_marks))
+                                      all(max(n) == 1 for n in seeds.values()), drew_marks, drew_tests))
     return save(fig, out_stem)
 
 
@@ -407,24 +420,29 @@ def _draw_marks(ax, marks: Sequence[dict], styles: Mapping[str, dict], x: str) -
         ax.text(0.02, 0.97, "seed's budget → " + ", ".join(
                     f"{format_steps(b)} env steps" if x == "env_steps" else f"{b + 1:g} epochs" for b in beyond),
                 transform=ax.transAxes, ha="left", va="top", fontsize=8, color="0.25")  # where curves start low
+    left, right = ax.get_xlim()  # as the budgets drawn to scale widened it
     stars = sorted(((right if m["x"] in beyond else m["x"], m["value"], m["x"] in beyond, v) for m in marks
                     if m["value"] is not None for v in m["variants"] if v in styles), key=lambda s: (s[0], s[1]))
     shift, previous = 0, None
     for star_x, value, at_edge, variant in stars:
-        # stars at one budget closer than STAR_GAP in value would hide each other: each such one moves a step right
+        # stars at one budget closer than STAR_GAP in value would hide each other: each such one moves a step
+        # aside, towards the inside of the axes (leftwards in the right half, where a budget usually ends the
+        # curves), so that none is cut by the frame; a star on the right edge sits just inside it
         near = previous is not None and previous[0] == star_x and value - previous[1] < STAR_GAP
         shift = shift + 1 if near else 0
         previous = (star_x, value)
+        inward = -1 if at_edge or star_x > (left + right) / 2 else 1
+        points = inward * (9 * shift + (STAR_INSET if at_edge else 0))
         ax.plot([star_x], [value], linestyle="none", marker="*", markersize=13, color=styles[variant]["color"],
-                markeredgecolor="black", markeredgewidth=0.8, zorder=5, clip_on=not at_edge,
-                transform=offset_copy(ax.transData, fig=ax.figure, x=9 * shift, units="points"))
-    if beyond:
-        ax.set_xlim(right=right)
+                markeredgecolor="black", markeredgewidth=0.8, zorder=5, clip_on=False,
+                transform=offset_copy(ax.transData, fig=ax.figure, x=points, units="points"))
+    ax.set_xlim(left, right)  # the stars and budgets above do not widen the axis
     return bool(marks)
 
 
 def learning_curve_title(band: str, smooth: int, drew_runs: bool, drew_band: bool,
-                         all_single: bool = False, drew_marks: bool = False) -> Tuple[str, str]:
+                         all_single: bool = False, drew_marks: bool = False,
+                         drew_tests: bool = False) -> Tuple[str, str]:
     """What the learning-curve figure draws: its title and subtitle (also the report's caption)."""
     if all_single:
         parts = ["thick line: each variant's only run (1 seed)"]
@@ -433,7 +451,9 @@ def learning_curve_title(band: str, smooth: int, drew_runs: bool, drew_band: boo
     if drew_runs:
         parts.append(f"thin lines: each run (variants with ≤ {FEW_SEEDS} seeds)")
     if drew_band:
-        parts.append(f"band: {BAND_NAMES[band]} (variants with > {FEW_SEEDS} seeds)")
+        parts.append(f"band: {BAND_NAMES[band]}" + ("" if not drew_runs else f" (variants with > {FEW_SEEDS} seeds)"))
+    if drew_tests:
+        parts.append(FINAL_TEST_MARKS)
     if smooth > 1:
         parts.append(f"each run smoothed: moving average over {smooth} evaluations")
     if drew_marks:
@@ -671,11 +691,14 @@ def final_against_subtitle(band: str) -> str:
     return f"line: {CENTRE_NAMES[band]} over seeds; band: {BAND_NAMES[band]}; dots: each run"
 
 
-def learning_curve_caption(curves: dict, band: str, smooth: int = 1, marks: Sequence[dict] = ()) -> str:
+def learning_curve_caption(curves: dict, band: str, smooth: int = 1, marks: Sequence[dict] = (),
+                           runs: str = "lines") -> str:
     """The README's one line under learning_curves.png: what is drawn, from the same rule as the figure."""
     counts = [np.asarray(c["success"]).shape[0] for c in curves.values()]
     envs = {env for env, _ in curves}
-    _, text = learning_curve_title(band, smooth, any(1 < n <= FEW_SEEDS for n in counts),
-                                   any(n > FEW_SEEDS for n in counts), max(counts) == 1,
-                                   any(m["env"] in envs for m in marks))
+    lines = runs == "lines"
+    tested = any(np.isfinite(c.get("final_tests", np.array([]))).any() for c in curves.values())
+    _, text = learning_curve_title(band, smooth, lines and any(1 < n <= FEW_SEEDS for n in counts),
+                                   any(n > (FEW_SEEDS if lines else 1) for n in counts), max(counts) == 1,
+                                   any(m["env"] in envs for m in marks), tested)
     return f"Test success rate per env (panel) and variant (colour): {text}; n in the legend: seeds per variant."

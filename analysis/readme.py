@@ -53,7 +53,8 @@ def display_named(shown, labels: Mapping[str, str] = ()):
 
 def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth: int,
                  labels_path: Optional[Path], reps: int, default_reps: int, vs: Sequence[str] = (),
-                 reference_path: Optional[Path] = None, peer_path: Optional[Path] = None) -> str:
+                 reference_path: Optional[Path] = None, peer_path: Optional[Path] = None,
+                 runs: str = "lines") -> str:
     """The command that writes this report again (options left at their defaults are not repeated, but --x and
     --band are always said)."""
     parts = ["python -m analysis", *map(str, inputs), f"--x {x}", f"--band {band}"]
@@ -63,6 +64,8 @@ def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth
         parts.append(f"--last {final.last}")
     if smooth > 1:
         parts.append(f"--smooth {smooth}")
+    if runs != "lines":
+        parts.append(f"--runs {runs}")
     if labels_path is not None:
         parts.append(f"--labels {labels_path}")
     if reps != default_reps:

@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from analysis.figures import BAND_LABELS, X_LABELS, plot_learning_curves
+from analysis.figures import BAND_LABELS, RUN_VIEWS, X_LABELS, plot_learning_curves
 from analysis.runs import PRECISION_KEY, RunSet, load_runs, long_table, variant_keys
 from analysis.stats import FINAL_PERCENT, MEASURES, Final
 from analysis.tables import (budget_warnings, curves, display_results, final_success_display, improvement_table,
@@ -104,6 +104,10 @@ def add_figure_arguments(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("--smooth", type=at_least(1), default=1, metavar="N",
                         help="learning curves: each run's moving average over N evaluations (default 1: none)")
+    parser.add_argument("--runs", choices=RUN_VIEWS, default="lines",
+                        help="learning curves: lines (default): each run as a thin line for a variant of <= 3 "
+                             "seeds; band: every variant as its centre and band, so arms whose runs cross stay "
+                             "apart")
     parser.add_argument("--labels", type=labels_file, default=None, metavar="LABELS.yaml",
                         help="display names: a YAML mapping from raw env names, variant labels or key=value parts "
                              "(fetch_push: Push, \"buffer=her\": HER) to the text figures and tables show")
@@ -165,7 +169,7 @@ def write_final_against(included, key: str, out: Path, band: str, final: Final, 
 
 def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, inputs: Sequence[Path],
                  smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0,
-                 vs: Sequence[str] = (), reference=None, peer=None) -> List[Path]:
+                 vs: Sequence[str] = (), reference=None, peer=None, runs: str = "lines") -> List[Path]:
     """Write the report folder; returns the files written. ``labels``: a --labels path or a mapping of display
     names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS); ``vs``: keys to draw
     final success against (checked first with :func:`check_vs_keys`)."""
@@ -202,8 +206,8 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
             reference_frame = reference_table(included, configs, reference)
             marks = reference_marks(included, configs, reference, reference_frame, x)
         written += plot_learning_curves(env_curves, out / "learning_curves", x, band, smooth=smooth, labels=names,
-                                        order=order, styles=styles, marks=marks)
-        curve_caption = figures.learning_curve_caption(env_curves, band, smooth, marks)
+                                        order=order, styles=styles, marks=marks, runs=runs)
+        curve_caption = figures.learning_curve_caption(env_curves, band, smooth, marks, runs)
         results = results_table(included, final)
         results.to_csv(out / "results.csv", index=False)
         shown = display_named(display_results(results, final), names)
@@ -249,7 +253,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
     summary = out / "summary.md"
     command = command_text(inputs, x, band, final, smooth, labels_path, reps, DEFAULT_REPS, vs,
                            reference.path if reference is not None else None,
-                           peer.path if peer is not None else None)
+                           peer.path if peer is not None else None, runs)
     summary.write_text(summary_text(run_set, command, x, band, final, results, shown, written + [summary]))
     written.append(summary)
 
@@ -360,7 +364,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         written = write_report(run_set, out, args.x, args.band, args.final, args.paths, smooth=args.smooth,
                                labels=args.labels, reps=args.bootstrap_reps, vs=args.vs, reference=args.reference,
-                               peer=args.peer)
+                               peer=args.peer, runs=args.runs)
     except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
         print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
         return 2

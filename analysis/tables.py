@@ -49,8 +49,9 @@ def _groups(table: pd.DataFrame):
 
 
 def curves(table: pd.DataFrame, x: str = "env_steps") -> Dict[tuple, dict]:
-    """For each (env, variant), in report order: x per epoch (mean over runs), and the runs x epochs matrix of
-    success rates.
+    """For each (env, variant), in report order: x per epoch (mean over runs), the runs x epochs matrix of
+    success rates, and each run's final policy test (``final_tests``, NaN where it has none) with its last x
+    (``final_x``).
 
     Only the epochs every run of the variant reached are kept, so each point averages the same runs.
     """
@@ -60,7 +61,12 @@ def curves(table: pd.DataFrame, x: str = "env_steps") -> Dict[tuple, dict]:
         n_epochs = min(len(r) for r in runs)
         success = np.stack([r.success_rate.to_numpy(float)[:n_epochs] for r in runs])
         xs = np.stack([r[x].to_numpy(float)[:n_epochs] for r in runs]).mean(axis=0)
-        out[(env, variant)] = {"x": xs, "success": success, "folders": [r.folder.iloc[0] for r in runs]}
+        # each run's final policy test (run.json final_test; NaN without one) at the run's own last x
+        final_tests = np.array([float(r.final_test.iloc[0]) if "final_test" in r.columns
+                                and pd.notna(r.final_test.iloc[0]) else np.nan for r in runs])
+        out[(env, variant)] = {"x": xs, "success": success, "folders": [r.folder.iloc[0] for r in runs],
+                               "final_tests": final_tests,
+                               "final_x": np.array([float(r[x].iloc[-1]) for r in runs])}
     return out
 
 

@@ -4,6 +4,7 @@ reader understands, and the report's figure files (non-blank) and README."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -360,3 +361,45 @@ def test_the_planned_legend_fits_inside_its_figure(labels):
     plt.close(fig)
     assert page.x0 <= box.x0 and box.x1 <= page.x1, (box, page)
     assert page.y0 <= box.y0 and box.y1 <= page.y1, (box, page)
+
+
+def drawn_panel(monkeypatch, curves, **kwargs):
+    """The first panel of the learning-curve figure ``curves`` would be saved as."""
+    kept = []
+    monkeypatch.setattr(figures, "save", lambda fig, stem: kept.append(fig) or [])
+    figures.plot_learning_curves(curves, Path("unused"), "env_steps", "iqr", **kwargs)
+    return kept[0].axes[0]
+
+
+def test_runs_band_draws_every_arm_as_centre_and_band_and_final_tests_as_diamonds(monkeypatch):
+    """Three seeds of two arms whose runs cross read as one tangle of thin lines: --runs band draws each arm's
+    median and 25-75% band instead. Each run's final policy test (run.json final_test) is a hollow diamond at its
+    last x, so that a final-test table's measure is seen beside the curves' evaluations."""
+    from matplotlib.collections import PolyCollection
+
+    rng = np.random.default_rng(0)
+    arms = {("fetch_slide", arm): {"x": np.arange(1, 6) * 1000.0, "success": rng.uniform(0, 1, (3, 5)),
+                                   "final_tests": np.array([0.5, np.nan, 0.7]), "final_x": np.array([5e3, 5e3, 4e3])}
+            for arm in ("buffer=her", "buffer=per")}
+    lines = drawn_panel(monkeypatch, arms)
+    assert len([line for line in lines.lines if line.get_linewidth() == 0.8]) == 6  # each run, thin
+    assert not [c for c in lines.collections if isinstance(c, PolyCollection)]
+    band = drawn_panel(monkeypatch, arms, runs="band")
+    assert not [line for line in band.lines if line.get_linewidth() == 0.8]
+    assert len([c for c in band.collections if isinstance(c, PolyCollection)]) == 2  # a band per arm
+    diamonds = [line for line in band.lines if line.get_marker() == "D"]
+    assert len(diamonds) == 2 and [list(d.get_xdata()) for d in diamonds] == [[5e3, 4e3]] * 2
+    assert [list(d.get_ydata()) for d in diamonds] == [[0.5, 0.7]] * 2  # the run without a final test has none
+    caption = figures.learning_curve_caption(arms, "iqr", runs="band")
+    assert "band: 25–75% of runs" in caption and "thin lines" not in caption and "diamond: each run's final" \
+        in caption
+    assert "diamond" not in figures.learning_curve_caption(
+        {key: {"x": c["x"], "success": c["success"]} for key, c in arms.items()}, "iqr")
+
+
+def test_runs_takes_lines_or_band():
+    parser = argparse.ArgumentParser()
+    add_figure_arguments(parser)
+    assert parser.parse_args(["--runs", "band"]).runs == "band" and parser.parse_args([]).runs == "lines"
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--runs", "spaghetti"])

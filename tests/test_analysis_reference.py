@@ -228,9 +228,10 @@ def test_a_budget_far_beyond_the_axis_is_named_and_its_star_sits_on_the_right_ed
     plt.close(fig2)
 
 
-def test_stars_of_nearly_one_value_at_one_budget_are_drawn_side_by_side():
-    """Table 1's PickAndPlace cells (0.776 and 0.778) would be one star: the second is moved 9 points right, a
-    star of a clearly different value is not."""
+def test_stars_of_nearly_one_value_at_one_budget_are_drawn_side_by_side_inside_the_axes():
+    """Table 1's PickAndPlace cells (0.776 and 0.778) would be one star: the second is moved 9 points aside,
+    towards the inside of the axes (leftwards in the right half, where a budget that ends the curves sits, so the
+    frame cuts none), a star of a clearly different value is not moved."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -249,5 +250,28 @@ def test_stars_of_nearly_one_value_at_one_budget_are_drawn_side_by_side():
         return (star.get_transform().transform(point) - ax.transData.transform(point)) * 72 / fig.dpi
 
     assert np.allclose(shift_in_points(stars["C0"]), 0) and np.allclose(shift_in_points(stars["C2"]), 0)
-    assert np.allclose(shift_in_points(stars["C1"]), (9, 0))
+    assert np.allclose(shift_in_points(stars["C1"]), (-9, 0))
+    # in the left half the second star moves right; at the end of the curves, and on the right edge for a budget
+    # beyond the axis, every star is whole inside the frame
+    fig2, ax2 = plt.subplots()
+    ax2.plot([1000, 4000], [0.1, 0.4])
+    _draw_marks(ax2, [{"env": "e", "variants": ["her"], "x": 1500.0, "value": 0.5},
+                      {"env": "e", "variants": ["per"], "x": 1500.0, "value": 0.51}], styles, "env_steps")
+    left_stars = {line.get_color(): line for line in ax2.lines if line.get_marker() == "*"}
+    assert np.allclose(shift_in_points(left_stars["C1"]), (9, 0))
+    for marks in ([{"env": "e", "variants": ["her"], "x": 4000.0, "value": 0.776},
+                   {"env": "e", "variants": ["per"], "x": 4000.0, "value": 0.778}],
+                  [{"env": "e", "variants": ["her"], "x": 40000.0, "value": 0.3},
+                   {"env": "e", "variants": ["per"], "x": 40000.0, "value": 0.31}]):
+        fig3, ax3 = plt.subplots()
+        ax3.plot([1000, 4000], [0.1, 0.4])
+        _draw_marks(ax3, marks, styles, "env_steps")
+        fig3.canvas.draw()
+        box = ax3.get_window_extent()
+        radius = 13 / 2 * fig3.dpi / 72  # the star's half size in pixels
+        for star in (line for line in ax3.lines if line.get_marker() == "*"):
+            cx, cy = star.get_transform().transform((star.get_xdata()[0], star.get_ydata()[0]))
+            assert box.x0 + radius <= cx <= box.x1 - radius + 1e-6, (marks[0]["x"], cx, box)
+        plt.close(fig3)
     plt.close(fig)
+    plt.close(fig2)
