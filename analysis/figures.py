@@ -655,35 +655,73 @@ def plot_final_against(frame, key: str, out_stem: Path, band: str, labels: Mappi
     fig, panels, legend = env_panels(len(envs), [f"{names[s]} ({seeds_text(seeds[s])})" for s in order],
                                      "final test success rate")
     log = uses_log_axis(frame.value)
-    centre, low, high = ("median", "q25", "q75") if band == "iqr" else ("mean", "ci_low", "ci_high")
     for env, ax in zip(envs, panels):
-        lines = {}
-        for position, series in enumerate(order):
-            rows = frame[(frame.env == env) & (frame.series == series)]
-            if rows.empty:
-                continue
-            style, xs = styles[series], rows.value.to_numpy(float)
-            ax.fill_between(xs, rows[low].fillna(rows[centre]), rows[high].fillna(rows[centre]),
-                            color=style["color"], alpha=0.18, lw=0)
-            ax.plot(xs, rows[centre], lw=2, color=style["color"], linestyle=style["linestyle"],
-                    marker=style["marker"], markersize=5)
-            shift = (position - (len(order) - 1) / 2) * 0.015  # of the axis' span: each series' dots side by side
-            for x, finals in zip(xs, rows.finals):
-                scores = [float(v) for v in str(finals).split(";")]
-                at = x * 2 ** (shift * 8) if log else x + shift * (xs.max() - xs.min() or 1.0)
-                ax.plot([at] * len(scores), scores, linestyle="none", marker=style["marker"], markersize=3.5,
-                        color=style["color"], alpha=0.5)
-            lines[series] = (xs, rows[centre].to_numpy(float))
+        _final_against_panel(ax, frame, env, key, band, order, styles, names, log)
         ax.set_title(env_display(env, labels))
-        _note_coinciding(ax, coinciding(lines), names, what="lines")
-        values = sorted(set(frame[frame.env == env].value))
-        if log:
-            ax.set_xscale("log", base=2)
-        ax.set_xticks(values, [f"{v:g}" for v in values])
-        ax.set_xlabel(axis_name(key))
     legend.draw(fig, [_handle(styles[s]) for s in order])
     _title(fig, f"Final success against {axis_name(key)}", final_against_subtitle(band))
     return save(fig, out_stem)
+
+
+def plot_paper_measures(frames: Mapping[str, object], key: str, out_stem: Path, band: str,
+                        labels: Mapping[str, str] = ()) -> List[Path]:
+    """The HER paper's Figure 6 layout against a numeric key (k): a column per env, a row per measure of
+    ``frames`` (measure -> tables.final_against's frame by that measure; the highest test success over training
+    on top, the average over training below), drawn as :func:`plot_final_against` draws one."""
+    measures = list(frames)
+    first = frames[measures[0]]
+    envs = sorted(set(first.env), key=natural_sort_key)
+    order = list(dict.fromkeys(first.series))
+    styles = variant_styles(order)
+    names = display_names(order, labels)
+    seeds = {s: first[first.series == s].seeds.tolist() for s in order}
+    legend = LegendPlan([f"{names[s]} ({seeds_text(seeds[s])})" for s in order], 4.4 * len(envs))
+    fig, axes = plt.subplots(len(measures), len(envs), squeeze=False, layout="constrained", sharey=True,
+                             figsize=(legend.width, 3.0 * len(measures) + 0.9 + legend.extra_height))
+    log = uses_log_axis(first.value)
+    for row, measure in enumerate(measures):
+        for column, env in enumerate(envs):
+            ax = axes[row][column]
+            ax.set_ylim(-0.03, 1.03)
+            ax.grid(alpha=0.3)
+            _final_against_panel(ax, frames[measure], env, key, band, order, styles, names, log)
+            ax.set_title(f"{env_display(env, labels)}: {MEASURE_TITLES.get(measure, measure)}", fontsize=10)
+            if column == 0:
+                ax.set_ylabel("test success rate")
+    legend.draw(fig, [_handle(styles[s]) for s in order])
+    _title(fig, f"The HER paper's two measures against {axis_name(key)}", final_against_subtitle(band))
+    return save(fig, out_stem)
+
+
+MEASURE_TITLES = {"highest": "highest over training", "average": "average over training"}
+
+
+def _final_against_panel(ax, frame, env: str, key: str, band: str, order, styles, names, log: bool) -> None:
+    """One env's panel of final success against ``key``: a line (centre and band) per series, every run a dot."""
+    centre, low, high = ("median", "q25", "q75") if band == "iqr" else ("mean", "ci_low", "ci_high")
+    lines = {}
+    for position, series in enumerate(order):
+        rows = frame[(frame.env == env) & (frame.series == series)]
+        if rows.empty:
+            continue
+        style, xs = styles[series], rows.value.to_numpy(float)
+        ax.fill_between(xs, rows[low].fillna(rows[centre]), rows[high].fillna(rows[centre]),
+                        color=style["color"], alpha=0.18, lw=0)
+        ax.plot(xs, rows[centre], lw=2, color=style["color"], linestyle=style["linestyle"],
+                marker=style["marker"], markersize=5)
+        shift = (position - (len(order) - 1) / 2) * 0.015  # of the axis' span: each series' dots side by side
+        for x, finals in zip(xs, rows.finals):
+            scores = [float(v) for v in str(finals).split(";")]
+            at = x * 2 ** (shift * 8) if log else x + shift * (xs.max() - xs.min() or 1.0)
+            ax.plot([at] * len(scores), scores, linestyle="none", marker=style["marker"], markersize=3.5,
+                    color=style["color"], alpha=0.5)
+        lines[series] = (xs, rows[centre].to_numpy(float))
+    _note_coinciding(ax, coinciding(lines), names, what="lines")
+    values = sorted(set(frame[frame.env == env].value))
+    if log:
+        ax.set_xscale("log", base=2)
+    ax.set_xticks(values, [f"{v:g}" for v in values])
+    ax.set_xlabel(axis_name(key))
 
 
 def final_against_subtitle(band: str) -> str:

@@ -32,6 +32,9 @@ FILE_NOTES = {
     "aggregate_metrics.md": "the same (Markdown)",
     "reference.csv": "herlab beside the seed's own numbers (--reference), each scored by the seed's measure",
     "reference.md": "the same (Markdown, display names)",
+    "paper_measures.csv": "the HER paper's two measures per env and variant: highest and average test success "
+                          "over training (--paper-measures)",
+    "paper_measures.md": "the same (Markdown, display names)",
     "peer.csv": "herlab's epochs and env steps to each threshold beside a peer's read off its figure (--peer)",
     "peer.md": "the same (Markdown, display names)",
     "summary.md": "the command, and every run left out (failed, running, incomplete) or counted once, with why",
@@ -54,7 +57,7 @@ def display_named(shown, labels: Mapping[str, str] = ()):
 def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth: int,
                  labels_path: Optional[Path], reps: int, default_reps: int, vs: Sequence[str] = (),
                  reference_path: Optional[Path] = None, peer_path: Optional[Path] = None,
-                 runs: str = "lines") -> str:
+                 runs: str = "lines", paper_measures: bool = False) -> str:
     """The command that writes this report again (options left at their defaults are not repeated, but --x and
     --band are always said)."""
     parts = ["python -m analysis", *map(str, inputs), f"--x {x}", f"--band {band}"]
@@ -66,6 +69,8 @@ def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth
         parts.append(f"--smooth {smooth}")
     if runs != "lines":
         parts.append(f"--runs {runs}")
+    if paper_measures:
+        parts.append("--paper-measures")
     if labels_path is not None:
         parts.append(f"--labels {labels_path}")
     if reps != default_reps:
@@ -78,6 +83,9 @@ def command_text(inputs: Sequence[Path], x: str, band: str, final: Final, smooth
     return " ".join(parts)
 
 
+PAPER_STEM = "paper_measures"
+
+
 def vs_stem(key: str) -> str:
     """The file name stem of the figure and tables against ``key`` (no dots: they would read as a suffix)."""
     return VS_PREFIX + key.replace(".", "_")
@@ -86,6 +94,8 @@ def vs_stem(key: str) -> str:
 def figure_title(stem: str) -> str:
     if stem.startswith(VS_PREFIX):
         return f"Final success against {stem[len(VS_PREFIX):]}"
+    if stem.startswith(PAPER_STEM + "_vs_"):
+        return f"The HER paper's two measures against {stem[len(PAPER_STEM) + 4:]}"
     return FIGURE_TITLES.get(stem, stem)
 
 
@@ -102,7 +112,7 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                 written: Sequence[Path], against: Mapping[str, str] = (), against_caption: str = "",
                 final_markdown: Optional[str] = None, reference_markdown: Optional[str] = None,
                 reference_source: Optional[str] = None, peer_markdown: Optional[str] = None,
-                peer_source: Optional[str] = None) -> str:
+                peer_source: Optional[str] = None, paper_markdown: Optional[str] = None) -> str:
     """``against``: each --vs key's table in Markdown (its figure is in ``out``); ``final_markdown``: the
     final_success table."""
     left_out: Dict[str, int] = {}
@@ -141,6 +151,9 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                     lines += _figure(stem, caption, out)
         for key in against:
             lines += _figure(vs_stem(key), f"Final success against {key}: {against_caption}", out)
+            lines += _figure(f"{PAPER_STEM}_vs_{key.replace('.', '_')}",
+                             f"The HER paper's Figure 6 against {key}: each run's highest test success over "
+                             f"training (top) and its average over training (bottom); {against_caption}", out)
         lines += ["## Tables", ""]
         if reference_markdown:
             lines += [f"### herlab beside {reference_source} ([reference.md](reference.md))", "",
@@ -151,6 +164,11 @@ def readme_text(out: Path, command: str, run_set, variant_keys: Sequence[str], e
                       "Epochs trained (from 1) until the median curve over seeds first reaches each test success, "
                       "and the env steps they took (all workers); the peer's values are read off its figure, to "
                       "about an epoch.", "", peer_markdown, ""]
+        if paper_markdown:
+            lines += [f"### The HER paper's two measures ([{PAPER_STEM}.md]({PAPER_STEM}.md))", "",
+                      "Each run's highest test success over all its evaluations, and its mean over them (the HER "
+                      "paper's Figure 6: the best policy found, and how fast it learned); mean ± sample std over "
+                      "seeds, at the epochs given.", "", paper_markdown, ""]
         if final_markdown:
             lines += ["### Final success per variant and env ([final_success.md](final_success.md))", "",
                       final_markdown, ""]

@@ -47,6 +47,10 @@ def parse_args(argv: Optional[Sequence[str]]) -> argparse.Namespace:
                         help="a peer reproduction's epochs to success thresholds, read off its figure "
                              "(analysis/references/peers/her_pytorch.yaml): peer.md puts herlab's median curve's epochs and "
                              "env steps to the same thresholds beside them")
+    parser.add_argument("--paper-measures", action="store_true",
+                        help="also tabulate the HER paper's two measures, each run's highest and average test "
+                             "success over training (paper_measures.md), and with --vs KEY draw both against KEY "
+                             "as the paper's Figure 6 does (paper_measures_vs_KEY.png)")
     parser.add_argument("--mixed-precision", action="store_true",
                         help="compare arms whose runs trained in different algo.precision values (refused without "
                              "it); every arm's label then names its precision")
@@ -167,9 +171,31 @@ def write_final_against(included, key: str, out: Path, band: str, final: Final, 
     return written + [stem.with_suffix(".csv"), stem.with_suffix(".md")], markdown
 
 
+def write_paper_measures(included, vs: Sequence[str], out: Path, band: str, names) -> Tuple[List[Path], str]:
+    """The HER paper's two measures (highest and average test success over training): their table, and for each
+    ``vs`` key the paper's Figure 6 against it; the paths written and the table in Markdown."""
+    from analysis import figures
+    from analysis.readme import PAPER_STEM
+    from analysis.tables import PAPER_MEASURES, final_against, paper_measures_display, paper_measures_table
+
+    frame = paper_measures_table(included)
+    frame.to_csv(out / f"{PAPER_STEM}.csv", index=False)
+    markdown = to_markdown(paper_measures_display(
+        frame, {e: figures.env_display(str(e), names) for e in set(frame.env)},
+        figures.display_names(list(dict.fromkeys(frame.variant)), names)))
+    (out / f"{PAPER_STEM}.md").write_text(markdown)
+    written = [out / f"{PAPER_STEM}.csv", out / f"{PAPER_STEM}.md"]
+    for key in vs:
+        frames = {measure: final_against(included, key, Final(measure)) for measure in PAPER_MEASURES}
+        written += figures.plot_paper_measures(frames, key, out / f"{PAPER_STEM}_vs_{key.replace('.', '_')}", band,
+                                               labels=names)
+    return written, markdown
+
+
 def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, inputs: Sequence[Path],
                  smooth: int = 1, labels=None, reps: Optional[int] = None, seed: int = 0,
-                 vs: Sequence[str] = (), reference=None, peer=None, runs: str = "lines") -> List[Path]:
+                 vs: Sequence[str] = (), reference=None, peer=None, runs: str = "lines",
+                 paper_measures: bool = False) -> List[Path]:
     """Write the report folder; returns the files written. ``labels``: a --labels path or a mapping of display
     names; ``reps``: bootstrap repetitions of the aggregates (default aggregate.DEFAULT_REPS); ``vs``: keys to draw
     final success against (checked first with :func:`check_vs_keys`)."""
@@ -191,6 +217,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
 
     included = table[table.status == "completed"]
     results = shown = improvement = aggregate = final_markdown = reference_markdown = peer_markdown = None
+    paper_markdown = None
     order: List[str] = []
     against: Dict[str, str] = {}  # --vs key -> its table in Markdown
     curve_caption = ""
@@ -240,6 +267,9 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
                 figures.display_names(list(reference_frame.variant), names)))
             (out / "reference.md").write_text(reference_markdown)
             written += [out / "reference.csv", out / "reference.md"]
+        if paper_measures:
+            files, paper_markdown = write_paper_measures(included, vs, out, band, names)
+            written += files
         if peer is not None:
             from analysis.peer import peer_display, peer_table
 
@@ -253,7 +283,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
     summary = out / "summary.md"
     command = command_text(inputs, x, band, final, smooth, labels_path, reps, DEFAULT_REPS, vs,
                            reference.path if reference is not None else None,
-                           peer.path if peer is not None else None, runs)
+                           peer.path if peer is not None else None, runs, paper_measures)
     summary.write_text(summary_text(run_set, command, x, band, final, results, shown, written + [summary]))
     written.append(summary)
 
@@ -269,7 +299,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
         written + [readme], against=against, against_caption=figures.final_against_subtitle(band),
         final_markdown=final_markdown, reference_markdown=reference_markdown,
         reference_source=reference.source if reference is not None else None, peer_markdown=peer_markdown,
-        peer_source=peer.source if peer is not None else None))
+        peer_source=peer.source if peer is not None else None, paper_markdown=paper_markdown))
     written.append(readme)
     return written
 
@@ -364,7 +394,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         written = write_report(run_set, out, args.x, args.band, args.final, args.paths, smooth=args.smooth,
                                labels=args.labels, reps=args.bootstrap_reps, vs=args.vs, reference=args.reference,
-                               peer=args.peer, runs=args.runs)
+                               peer=args.peer, runs=args.runs, paper_measures=args.paper_measures)
     except OSError as err:  # the report folder, not a run: a bad --out (or the first path) is a bad argument
         print(f"analysis: cannot write the report in {out}: {err}", file=sys.stderr)
         return 2

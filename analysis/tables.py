@@ -132,6 +132,37 @@ def results_table(table: pd.DataFrame, final: Final = Final(), seed: int = 0) ->
     return pd.DataFrame(rows)
 
 
+PAPER_MEASURES = ("highest", "average")  # the HER paper's Figure 6: its top row and its bottom row
+
+
+def paper_measures_table(table: pd.DataFrame) -> pd.DataFrame:
+    """The HER paper's two measures per env x variant (its Figure 6): each run's highest test success over all
+    its evaluations and its mean over them (a measure of speed), as mean and sample std over seeds. Columns: env,
+    variant, seeds, highest_mean, highest_std, average_mean, average_std, epochs (the most a run of the row had)."""
+    scored = {measure: run_finals(table, Final(measure)) for measure in PAPER_MEASURES}
+    rows = []
+    for (env, variant), runs in scored["highest"].groupby(["env", "variant"], sort=False):
+        row = {"env": env, "variant": variant, "seeds": int(finite_scores(runs.final).size)}
+        for measure in PAPER_MEASURES:
+            finals = scored[measure]
+            summary = summarize_scores(finals[(finals.env == env) & (finals.variant == variant)].final)
+            row.update({f"{measure}_mean": summary["mean"], f"{measure}_std": summary["std"]})
+        row["epochs"] = int(runs.final_epoch.max()) + 1
+        rows.append(row)
+    return pd.DataFrame(rows, columns=["env", "variant", "seeds", "highest_mean", "highest_std", "average_mean",
+                                       "average_std", "epochs"])
+
+
+def paper_measures_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:
+    """:func:`paper_measures_table` as a report prints it, each column naming its measure and the budget."""
+    return pd.DataFrame([{
+        "env": env_names.get(row.env, row.env), "variant": variant_names.get(row.variant, row.variant),
+        "seeds": row.seeds, "epochs": row.epochs,
+        "highest test success over training": _mean_std(row.highest_mean, row.highest_std, row.seeds),
+        "average test success over training": _mean_std(row.average_mean, row.average_std, row.seeds),
+    } for row in frame.itertuples()])
+
+
 def series_label(variant: str, key: str, algo=None, buffer=None) -> str:
     """The variant without its ``key`` part (:func:`analysis.runs.variant_label` of the other keys): a line of
     :func:`final_against`. Where nothing else varies, the "algo+buffer" label of the runs."""

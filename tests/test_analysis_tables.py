@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from matplotlib.image import imread
 
 from analysis.report import main as analysis_main
 from analysis.runs import load_runs, long_table
@@ -483,3 +484,29 @@ def test_last_n_is_refused_with_another_measure(tmp_path, capsys):
     assert err.value.code == 2
     assert "--last=2 is not allowed with --measure highest" in capsys.readouterr().err
     assert not (tmp_path / "report").exists()
+
+
+def test_the_her_papers_two_measures_by_hand_and_against_k(tmp_path):
+    """--paper-measures: each run's highest and mean test success over training (the HER paper's Figure 6), as
+    mean ± std over seeds, and with --vs k both against k in one figure (a row per measure)."""
+    from analysis.tables import paper_measures_table
+
+    sweep = tmp_path / "sweep"
+    for k, curves in {1: ([0.0, 0.6, 0.4], [0.2, 0.2, 0.2]), 4: ([0.5, 1.0, 1.0], [0.0, 0.5, 1.0])}.items():
+        for seed, success in enumerate(curves):
+            make_run(sweep, f"k={k},seed={seed}", list(success), k=k, seed=seed)
+    frame = paper_measures_table(long_table(load_runs([sweep]))).set_index("variant")
+    assert frame.loc["k=1", "highest_mean"] == pytest.approx((0.6 + 0.2) / 2)
+    assert frame.loc["k=1", "average_mean"] == pytest.approx((1.0 / 3 + 0.2) / 2)
+    assert frame.loc["k=4", "highest_mean"] == 1.0 and frame.loc["k=4", "highest_std"] == 0.0
+    assert frame.loc["k=4", "average_mean"] == pytest.approx((2.5 / 3 + 0.5) / 2)
+    assert list(frame.epochs) == [3, 3] and list(frame.seeds) == [2, 2]
+    out = tmp_path / "report"
+    assert analysis_main([str(sweep), "--out", str(out), "--vs", "k", "--paper-measures",
+                          "--bootstrap-reps", "200"]) == 0
+    shown = (out / "paper_measures.md").read_text()
+    assert "highest test success over training" in shown and "| 1.000 ± 0.000 |" in shown, shown
+    assert imread(out / "paper_measures_vs_k.png").shape[0] > 400
+    readme = (out / "README.md").read_text()
+    assert "The HER paper's two measures" in readme and "paper_measures_vs_k.png" in readme
+    assert "--paper-measures" in readme
