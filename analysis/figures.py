@@ -30,7 +30,7 @@ BAND_LABELS = {"iqr": "median, 25–75% band", "ci": "mean, 95% bootstrap CI"}
 CENTRE_NAMES = {"iqr": "median", "ci": "mean"}
 BAND_NAMES = {"iqr": "25–75% of runs", "ci": "95% bootstrap CI of the mean"}
 SEED_MARKS = ("dotted line: the seed's budget; star: the seed's number there, by its own measure (a budget far "
-              "beyond herlab's is named top left, its star on the right edge)")
+              "beyond herlab's is named top left, its star just inside the right edge)")
 STAR_GAP = 0.03  # stars of one budget closer than this in success rate are drawn side by side
 BEYOND = 1.5  # a seed's budget more than this many times the x axis is named, not drawn to scale
 FEW_SEEDS = 3  # up to this many seeds a band says little: the runs themselves are drawn (unless --runs band)

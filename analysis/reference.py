@@ -16,7 +16,8 @@ what the seed measured and how, and its budget. For example seed 002's Table 1::
 
 A row has a ``value`` in [0, 1], quoted with its budget, or, where the seed gives no number, a ``claim``: its
 words (shown in quotes), or with ``paraphrase: true`` herlab's reading of a figure or of a paper the seed cites
-(shown as such); ``epochs`` and ``workers`` null where the seed does not say them. :func:`load_reference`
+(shown as such); ``epochs`` and ``workers`` null where the seed does not say them, or given with
+``inferred: [workers]`` where the value is herlab's inference (shown as such). :func:`load_reference`
 refuses a file with a bad row before any report is written, naming the file, the row, the key, the value and what is
 allowed.
 """
@@ -34,7 +35,9 @@ import yaml
 # HER paper's Figure 6); final_test, the final policy over a number of test episodes (seed 002's Table 1).
 MEASURES = ("last", "highest", "average", "final_test")
 ROW_KEYS = {"env", "variant", "value", "claim", "paraphrase", "measure", "epochs", "workers", "seeds", "task",
-            "note"}
+            "note", "inferred"}
+# Budget values a row may give as herlab's inference where the seed does not say them (shown as such)
+INFERABLE = ("epochs", "workers")
 
 
 class ReferenceError(ValueError):
@@ -56,6 +59,7 @@ class ReferenceRow:
     seeds: Optional[int] = None  # None: the seed does not say
     task: Optional[str] = None  # the task as the seed ran it (e.g. FetchSlide-v1), where it differs from herlab's
     note: Optional[str] = None
+    inferred: tuple = ()  # of INFERABLE: herlab's reading where the seed does not say it (its schedule, its code)
 
     def matches(self, config: Dict[str, object]) -> bool:
         """Whether a run's flat config (``buffer``, ``seeding``, ``env.n_bits``, ...) is of this row's variant."""
@@ -118,6 +122,10 @@ def load_reference(path: Path) -> Reference:
             if row.get(key) is not None and not _positive_int(row[key]):
                 _fail(path, where, key, row[key], "an integer >= 1 (the seed's budget), or null where the seed does "
                       "not say")
+        inferred = row.get("inferred", [])
+        if not isinstance(inferred, list) or any(key not in INFERABLE or row.get(key) is None for key in inferred):
+            _fail(path, where, "inferred", inferred, f"a list of {list(INFERABLE)} that the row gives a value for: "
+                  "the budget values that are herlab's inference, not the seed's words")
         if value is not None and (row.get("epochs") is None or row.get("workers") is None):
             _fail(path, where, "epochs" if row.get("epochs") is None else "workers", None,
                   "an integer >= 1: a number is quoted with the budget it was measured at")
@@ -125,7 +133,8 @@ def load_reference(path: Path) -> Reference:
                                    epochs=row.get("epochs"), workers=row.get("workers"),
                                    value=None if value is None else float(value), claim=claim,
                                    paraphrase=bool(row.get("paraphrase", False)),
-                                   seeds=row.get("seeds"), task=row.get("task"), note=row.get("note")))
+                                   seeds=row.get("seeds"), task=row.get("task"), note=row.get("note"),
+                                   inferred=tuple(inferred)))
     return Reference(source=data["source"], rows=parsed, path=path)
 
 

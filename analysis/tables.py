@@ -333,7 +333,7 @@ def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) ->
     """herlab beside a seed's own numbers: one row per row of ``reference`` (:mod:`analysis.reference`), herlab's
     runs of that env and variant scored by the seed's own measure. ``configs``: each run folder's flat config.
     Columns: env, variant (the reference's, as key=value), seed_value, seed_claim, seed_paraphrase, measure,
-    seed_epochs, seed_workers, seed_seeds, runs (herlab's of the cell), seeds (those with a score by the measure),
+    seed_epochs, seed_workers, seed_inferred (the budget keys that are herlab's inference, comma-joined), seed_seeds, runs (herlab's of the cell), seeds (those with a score by the measure),
     mean, std, low and high (the lowest and highest of those scores), seed_against (:func:`seed_against_range`),
     epochs, workers, env_steps (herlab's, the most any run had) and fraction (herlab's episodes over the seed's:
     epochs x workers)."""
@@ -352,6 +352,7 @@ def reference_table(table: pd.DataFrame, configs: Dict[str, dict], reference) ->
         rows.append({"env": ref.env, "variant": ", ".join(f"{k}={v}" for k, v in ref.variant.items()),
                      "seed_value": ref.value, "seed_claim": ref.claim, "seed_paraphrase": ref.paraphrase,
                      "measure": ref.measure, "seed_epochs": ref.epochs, "seed_workers": ref.workers,
+                     "seed_inferred": ",".join(ref.inferred),
                      "seed_seeds": ref.seeds, "runs": len(chosen), "seeds": summary["n"], "mean": summary["mean"],
                      "std": summary["std"], "low": low, "high": high,
                      "seed_against": seed_against_range(ref.value, scores), "epochs": epochs, "workers": workers,
@@ -422,12 +423,15 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
             return "— (1 seed: no range)"
         return f"{r.seed_against} ({r.low:.3f}–{r.high:.3f})"
 
-    def budget(epochs, workers, seeds=None):
+    def budget(epochs, workers, seeds=None, inferred=""):
         if _missing(epochs) and _missing(workers):
             return "—"
-        parts = ["epochs not given" if _missing(epochs) else f"{int(epochs)} epochs"]
+        guessed = set(str(inferred).split(",")) if isinstance(inferred, str) else set()
+        parts = ["epochs not given" if _missing(epochs) else f"{int(epochs)} epochs"
+                 + (" (herlab's inference)" if "epochs" in guessed else "")]
         if not _missing(workers):
-            parts.append(f"{int(workers)} worker{'s' if int(workers) > 1 else ''}")
+            parts.append(f"{int(workers)} worker{'s' if int(workers) > 1 else ''}"
+                         + (" (herlab's inference)" if "workers" in guessed else ""))
         text = " × ".join(parts)
         if seeds is None or _missing(seeds):
             return text
@@ -438,7 +442,8 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
         "variant": [variant_names.get(v, v) for v in frame.variant],
         "measure": [Final(m).label() for m in frame.measure],
         "seed's value": [seed_cell(r) for r in frame.itertuples()],
-        "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds) for r in frame.itertuples()],
+        "seed's budget": [budget(r.seed_epochs, r.seed_workers, r.seed_seeds, getattr(r, "seed_inferred", ""))
+                          for r in frame.itertuples()],
         "herlab, mean ± sample std": [herlab_cell(r) for r in frame.itertuples()],
         AGAINST_COLUMN: [against_cell(r) for r in frame.itertuples()],
         "herlab's budget": [budget(r.epochs, r.workers, r.seeds or None) for r in frame.itertuples()],

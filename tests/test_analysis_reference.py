@@ -30,6 +30,8 @@ def test_table_1_holds_its_five_cells_with_their_conditions():
                      ("fetch_slide", "per", "independent"): 0.40, ("fetch_pick_and_place", "her", "shared"): 0.776,
                      ("fetch_pick_and_place", "per", "shared"): 0.778}
     assert {(r.measure, r.epochs, r.workers) for r in table.rows} == {("final_test", 200, 1)}
+    # the seed names no worker count: 1 is herlab's inference, and says so wherever it is shown
+    assert {r.inferred for r in table.rows} == {("workers",)}
     row = table.rows[0]
     assert row.matches({"buffer": "her", "seeding": "shared", "k": 4})
     assert not row.matches({"buffer": "per", "seeding": "shared"})
@@ -55,6 +57,10 @@ def test_table_1_holds_its_five_cells_with_their_conditions():
      "seeds: 0}\n", "row 1: seeds=0 is not allowed"),
     ("  - {env: fetch_slide, variant: {buffer: her}, value: 0.3, measure: last, epochs: 2, workers: 1, "
      "budget: 3}\n", "row 1: budget=3 is not allowed: one of the keys"),
+    ("  - {env: fetch_slide, variant: {buffer: her}, value: 0.3, measure: last, epochs: 2, workers: 1, "
+     "inferred: [k]}\n", "row 1: inferred=['k'] is not allowed: a list of ['epochs', 'workers']"),
+    ("  - {env: fetch_slide, variant: {buffer: her}, claim: better, measure: last, epochs: 2, "
+     "inferred: [workers]}\n", "row 1: inferred=['workers'] is not allowed"),
 ])
 def test_a_bad_row_is_refused_naming_file_row_key_and_what_is_allowed(tmp_path, row, needle):
     path = write(tmp_path, "source: a seed\nrows:\n" + GOOD_ROW + row)
@@ -161,7 +167,7 @@ def reference_report_inputs(tmp_path):
     make_run(sweep, "per-0", [0.0, 0.2, 0.6, 0.1], buffer="per", env="fetch_slide")
     reference = load_reference(write(tmp_path, "source: a seed\nrows:\n"
                                      "  - {env: fetch_slide, variant: {buffer: her}, value: 0.315, "
-                                     "measure: final_test, epochs: 16, workers: 1}\n"
+                                     "measure: final_test, epochs: 16, workers: 1, inferred: [workers]}\n"
                                      "  - {env: fetch_slide, variant: {buffer: per}, claim: PER helps, "
                                      "paraphrase: true, measure: highest, epochs: 8, workers: 1}\n"
                                      "  - {env: fetch_slide, variant: {buffer: uniform}, claim: fails, "
@@ -195,6 +201,7 @@ def test_the_reference_table_says_why_a_cell_has_no_herlab_number(tmp_path):
                                                         "— (not run)"]
     assert list(shown["seed's value"]) == ["0.315", "(reading) PER helps", "“fails”"]
     assert list(shown["of the seed's budget"]) == ["25%", "50%", "—"]
+    assert list(shown["seed's budget"]) == ["16 epochs × 1 worker (herlab's inference)", "8 epochs × 1 worker", "—"]
     # no herlab score for the number's cell, and the others are claims: nothing to place against a range
     assert list(shown["seed's value against herlab's seeds (their range)"]) == ["—", "—", "—"]
     claims_only = reference_display(reference_table(table, configs, dataclasses.replace(
