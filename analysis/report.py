@@ -242,7 +242,7 @@ def write_report(run_set: RunSet, out: Path, x: str, band: str, final: Final, in
         (out / "results.tex").write_text(to_latex(shown))
         written += [out / "results.csv", out / "results.md", out / "results.tex"]
         final_shown = final_success_display(results, {e: figures.env_display(str(e), names) for e in set(results.env)},
-                                            figures.display_names(order, names))
+                                            figures.display_names(order, names), final.label())
         final_markdown = to_markdown(final_shown)
         (out / "final_success.md").write_text(final_markdown)
         (out / "final_success.tex").write_text(to_latex(final_shown, text_columns=1))

@@ -454,16 +454,19 @@ def reference_display(frame: pd.DataFrame, env_names, variant_names) -> pd.DataF
     return shown
 
 
-def final_success_display(results: pd.DataFrame, env_names, variant_names) -> pd.DataFrame:
+def final_success_display(results: pd.DataFrame, env_names, variant_names,
+                          measure: Optional[str] = None) -> pd.DataFrame:
     """The results table's final success as one small printable table, the shape of the README's: a row per
     variant, a column per env named with the env steps its final success is taken at, cells mean ± std over seeds
     ("—" where a variant did not run an env). ``env_names`` and ``variant_names`` map raw names to display text;
-    the "all envs" rows are left out (they mix envs of different budgets)."""
+    the "all envs" rows are left out (they mix envs of different budgets). ``measure``: the measure in words
+    (stats.Final.label), named in the first header."""
     per_env = results[results.env != ALL_ENVS]
     envs = sorted(set(per_env.env), key=str)
     variants = list(dict.fromkeys(per_env.variant))
     cells = {(r.env, r.variant): _mean_std(r.mean, r.std, r.seeds) for r in per_env.itertuples()}
-    out = {"final success, mean ± sample std": [variant_names[v] for v in variants]}
+    what = "final success" if measure is None else f"final success ({measure})"
+    out = {f"{what}, mean ± sample std": [variant_names[v] for v in variants]}
     for env in envs:
         rows = per_env[per_env.env == env]
         steps = _span(rows.final_env_steps_min.min(), rows.final_env_steps_max.max(), _count)

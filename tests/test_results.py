@@ -153,14 +153,18 @@ def test_readme_results_show_only_what_analysis_wrote():
     """Every table in the README's Results is a committed report's table, verbatim (final_success.md,
     final_vs_KEY.md, ...), and every figure there is a committed report's figure: none is typed by hand."""
     section = readme_results_section()
+    # the summary table between its markers is analysis.summary's, checked by tests/test_analysis_summary.py
+    begin, end = section.index("<!-- summary: "), section.index("<!-- /summary -->")
+    assert markdown_tables(section[begin:end]), "the README's Results has no summary table"
+    section = section[:begin] + section[end:]
     tables = markdown_tables(section)
     figures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", section)
-    assert tables and figures
-    reports = {path: path.read_text().splitlines() for path in RESULTS.glob("*/report/*.md")}
+    assert figures
+    reports = {path: path.read_text().splitlines() for path in RESULTS.glob("**/report/*.md")}
     for table in tables:
         found = [path for path, lines in reports.items()
                  if any(lines[i:i + len(table)] == table for i in range(len(lines) - len(table) + 1))]
         assert found, "a README Results table that no committed report wrote:\n" + "\n".join(table)
     for figure in figures:
         path = REPO / figure
-        assert path.parent.name == "report" and path.parent.parent.parent == RESULTS and path.is_file(), figure
+        assert path.parent.name == "report" and RESULTS in path.parents and path.is_file(), figure

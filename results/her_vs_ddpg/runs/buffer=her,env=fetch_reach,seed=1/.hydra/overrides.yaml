@@ -1,0 +1,6 @@
+- env=fetch_reach
+- buffer=her
+- seed=1
+- +sweep=her_vs_ddpg
+- progress=False
+- torch_threads=1
