@@ -6,9 +6,11 @@ D = mean over bfloat16 runs - mean over float32 runs, with a 95% percentile boot
 resampled with replacement apart from the other's; 10,000 resamples; numpy generator seed 0). Epochs to 0.5 and to
 0.9: the first epoch, counted from 1, whose test success reaches the threshold (``epochs + 1`` for a run that never
 does), the median over each arm's runs. Equal when the interval lies inside [-margin, margin] and both medians
-differ by at most one epoch; where the interval is wider than the margin allows (2 x margin) and an arm has fewer
-than ``MAX_SEEDS`` runs, the verdict is "add seeds"; otherwise "not equal". With fewer than ``MIN_SEEDS`` runs in an
-arm there is no verdict yet (the numbers are printed all the same).
+differ by at most one epoch, else not equal. The test decides at two points only, as registered: on the first
+``MIN_SEEDS`` (5) seeds of each arm, unless their interval is wider than the margin allows (2 x margin), when
+seeds 5-9 are added ("add seeds") and it decides on the first ``MAX_SEEDS`` (10), whatever the interval then.
+With fewer than 5 seeds an arm, or between 6 and 9 after seeds were added, there is no verdict yet (the numbers of
+all the runs are printed all the same).
 
 Prints the verdict and writes ``verdict.md`` (``--out``, default RUNS_DIR/../verdict.md); exit 0 when it could be
 computed, 2 on bad input (a path without runs, an arm missing, a run with fewer epochs than asked).
@@ -76,6 +78,12 @@ class Verdict:
     seeds: Dict[str, List[int]]
     margin: float
     epochs: int
+    first_interval: Optional[tuple] = None  # the interval on the first MIN_SEEDS seeds an arm, where there are more
+
+    @property
+    def too_wide(self) -> bool:
+        """Whether the interval is wider than the margin allows: it cannot lie inside it."""
+        return self.interval[1] - self.interval[0] > 2 * self.margin
 
     @property
     def interval_inside(self) -> bool:
@@ -87,14 +95,16 @@ class Verdict:
 
     @property
     def decision(self) -> str:
-        if min(len(s) for s in self.seeds.values()) < MIN_SEEDS:
+        """The registered rule's verdict on these seeds (:func:`verdict_of` gives it the runs the rule uses)."""
+        n = min(len(s) for s in self.seeds.values())
+        if n < MIN_SEEDS:
             return f"none yet: fewer than {MIN_SEEDS} seeds in an arm"
-        if self.interval_inside and self.epochs_agree:
-            return "equal"
-        too_wide = self.interval[1] - self.interval[0] > 2 * self.margin
-        if too_wide and min(len(s) for s in self.seeds.values()) < MAX_SEEDS:
+        if n == MIN_SEEDS and self.too_wide:
             return "add seeds"
-        return "not equal"
+        if self.first_interval is not None and n < MAX_SEEDS:  # seeds were added: only 10 decide, however narrow
+            return (f"none yet: the interval on seeds 0-{MIN_SEEDS - 1} was wider than the margin, so the test "
+                    f"decides on {MAX_SEEDS} seeds an arm ({n} so far)")
+        return "equal" if self.interval_inside and self.epochs_agree else "not equal"
 
 
 def read_arms(runs_dir: Path, epochs: int) -> Dict[str, ArmRuns]:
@@ -120,7 +130,26 @@ def read_arms(runs_dir: Path, epochs: int) -> Dict[str, ArmRuns]:
     return arms
 
 
+def first_seeds(arms: Dict[str, ArmRuns], n: int) -> Dict[str, ArmRuns]:
+    """Each arm's runs of its first ``n`` seeds."""
+    return {p: ArmRuns(p, {seed: arm.curves[seed] for seed in sorted(arm.curves)[:n]}) for p, arm in arms.items()}
+
+
 def verdict_of(arms: Dict[str, ArmRuns], margin: float, epochs: int) -> Verdict:
+    """The verdict on the runs the registered rule decides on: the first 5 seeds an arm where their interval is
+    narrow enough, else the first 10 once there are 10, else all the runs there are (no verdict yet)."""
+    n = min(len(arm.curves) for arm in arms.values())
+    if n > MIN_SEEDS:
+        five = _verdict(first_seeds(arms, MIN_SEEDS), margin, epochs)
+        if not five.too_wide:
+            return five  # decided on 5 seeds; later seeds change nothing
+        chosen = _verdict(first_seeds(arms, MAX_SEEDS), margin, epochs)
+        chosen.first_interval = five.interval
+        return chosen
+    return _verdict(arms, margin, epochs)
+
+
+def _verdict(arms: Dict[str, ArmRuns], margin: float, epochs: int) -> Verdict:
     x, y = arms["float32"].scores, arms["bfloat16"].scores
     medians = {t: {p: float(np.median([epochs_to(c, t) for c in arm.curves.values()])) for p, arm in arms.items()}
                for t in THRESHOLDS}
@@ -139,7 +168,8 @@ def verdict_text(verdict: Verdict, arms: Dict[str, ArmRuns], command: str) -> st
         "| precision | seeds | mean test success over epochs 1-%d, each seed | mean |" % verdict.epochs,
         "| --- | --- | --- | ---: |",
     ]
-    for precision, arm in arms.items():
+    used = {p: ArmRuns(p, {seed: arms[p].curves[seed] for seed in verdict.seeds[p]}) for p in arms}
+    for precision, arm in used.items():
         scores = ", ".join(f"{s:.3f}" for s in arm.scores)
         lines.append(f"| {precision} | {', '.join(map(str, sorted(arm.curves)))} | {scores} | {arm.scores.mean():.3f} |")
     lines += [
@@ -148,6 +178,10 @@ def verdict_text(verdict: Verdict, arms: Dict[str, ArmRuns], command: str) -> st
         f"({RESAMPLES:,} resamples, arms apart): {'inside' if verdict.interval_inside else 'not inside'} "
         f"±{verdict.margin:g}.",
     ]
+    if verdict.first_interval is not None:
+        first_low, first_high = verdict.first_interval
+        lines.append(f"- On seeds 0-{MIN_SEEDS - 1} the interval was [{first_low:+.3f}, {first_high:+.3f}], "
+                     f"{first_high - first_low:.3f} wide: wider than the margin allows, so seeds were added.")
     for threshold, medians in verdict.medians.items():
         lines.append(f"- Median epochs to {threshold:g}: float32 {medians['float32']:g}, bfloat16 "
                      f"{medians['bfloat16']:g} ({verdict.epochs + 1} = not reached in {verdict.epochs} epochs); "

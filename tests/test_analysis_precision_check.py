@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from analysis.precision_check import difference_interval, epochs_to, main
+from analysis.precision_check import Verdict, difference_interval, epochs_to, main
 
 from test_analysis import make_run
 
@@ -67,6 +67,30 @@ def test_a_wide_interval_asks_for_more_seeds_then_decides_at_ten(tmp_path):
     ten = [np.full(4, v) for v in (0.1, 0.9, 0.2, 0.8, 0.5) * 2]
     code, text = verdict(tmp_path / "ten", ten, [c + 0.01 for c in ten])
     assert "**Verdict: not equal.**" in text  # as wide at 10 seeds: decided, not shown equal
+
+
+def test_seeds_added_by_the_rule_decide_only_at_ten_and_five_narrow_seeds_decide_alone(tmp_path):
+    """The registered rule decides at 5 seeds an arm or, where their interval is too wide, at 10: with seeds 5-9
+    partly run there is no verdict yet, and runs beyond what decided (an 11th seed, or a 6th after a narrow 5)
+    change nothing."""
+    wide = [np.full(4, v) for v in (0.1, 0.9, 0.2, 0.8, 0.5)]
+    six = wide + [np.full(4, 0.5)]
+    code, text = verdict(tmp_path, six, [c + 0.02 for c in six])
+    assert code == 0 and "**Verdict: none yet: the interval on seeds 0-4 was wider than the margin, so the test " \
+        "decides on 10 seeds an arm (6 so far).**" in text
+    assert "| float32 | 0, 1, 2, 3, 4, 5 |" in text and "On seeds 0-4 the interval was [" in text
+    # however narrow the interval on 6 seeds, it decides nothing once seeds were added
+    pending = Verdict(difference=0.0, interval=(-0.02, 0.02), medians={0.5: {"float32": 3, "bfloat16": 3}},
+                      seeds={"float32": list(range(6)), "bfloat16": list(range(6))}, margin=0.05, epochs=4,
+                      first_interval=(-0.08, 0.03))
+    assert pending.decision.startswith("none yet") and pending.interval_inside
+    eleven = wide * 2 + [np.full(4, 0.0)]  # the 11th seed of float32 would move D by 0.05
+    code, text = verdict(tmp_path / "eleven", eleven, [c + 0.01 for c in wide * 2] + [np.full(4, 0.9)])
+    assert "| float32 | 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 |" in text and "D = bfloat16 − float32 = +0.010" in text
+    assert "**Verdict: not equal.**" in text  # as wide at 10 seeds: decided, not equal
+    narrow = [np.array([0.1, 0.3, 0.6, 0.8])] * 5
+    code, text = verdict(tmp_path / "narrow", narrow + [np.full(4, 0.0)], narrow + [np.full(4, 1.0)])
+    assert "| float32 | 0, 1, 2, 3, 4 |" in text and "**Verdict: equal.**" in text  # decided on the first 5
 
 
 def test_fewer_than_five_seeds_an_arm_decide_nothing(tmp_path):
