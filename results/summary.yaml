@@ -14,7 +14,7 @@ rows:
       FetchReach (1 worker, 10 epochs, final policy over 50 episodes, 3 seeds): HER
       {her_vs_ddpg/report/results.csv|env=fetch_reach|variant=buffer=her|mean} from the first epoch, DDPG alone
       {her_vs_ddpg/report/results.csv|env=fetch_reach|variant=buffer=uniform|mean}: Reach needs no HER. Push (30
-      epochs), PickAndPlace and Slide (50) are queued.
+      epochs), PickAndPlace and Slide (50) run once the precision test has decided their precision.
     verdict: "not yet (Reach agrees with seed 004)"
   - experiment: "[goal strategies](old_code/strategies/README.md)"
     question: "which relabeled goals work best: final, future, episode or random?"
@@ -22,7 +22,8 @@ rows:
       HER paper, Figure 6 (pushing, 8 workers, 200 epochs; highest and average success over training): future
       with k = 4 or 8 best; every strategy but random solves pushing.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued.
+      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code follow the
+      precision test.
     verdict: not yet
   - experiment: "[k](old_code/k/README.md)"
     question: how many relabeled goals per real one?
@@ -30,7 +31,8 @@ rows:
       HER paper, Figure 6 (pushing, future, 8 workers, 200 epochs): k = 4 or 8 best, above 8 worse; pushing
       solved whatever k.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued.
+      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code follow the
+      precision test.
     verdict: not yet
   - experiment: "[shaped reward](old_code/shaped/README.md)"
     question: does a shaped reward help, with or without HER?
@@ -38,7 +40,8 @@ rows:
       HER paper, Figure 5 (8 workers, 200 epochs): with a shaped reward both DDPG and DDPG + HER fail on every
       task.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued.
+      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code follow the
+      precision test.
     verdict: not yet
   - experiment: "[bit flipping](bit_flipping/README.md)"
     question: plain replay against HER as the number of bits grows
