@@ -28,9 +28,8 @@ from typing import Dict, List, Optional
 
 import numpy as np
 import pandas as pd
-import yaml
 
-from analysis.reference import ReferenceError, _fail, _positive_int
+from analysis.reference import _fail, _positive_int, read_rows
 from analysis.stats import steps_to_threshold
 
 ROW_KEYS = {"env", "variant", "task", "workers", "cycles", "episodes_per_cycle", "episode_steps", "epochs", "seeds",
@@ -72,28 +71,10 @@ class Peer:
 def load_peer(path: Path) -> Peer:
     """The peer file at ``path``, every row checked (:class:`ReferenceError` for the first bad one)."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as err:
-        raise ReferenceError(f"{path}: cannot be read as YAML ({type(err).__name__})") from None
-    if not isinstance(data, dict) or not isinstance(data.get("source"), str) or not data["source"].strip():
-        raise ReferenceError(f"{path}: a peer file is a mapping with a `source` (the peer, its figure, how it was "
-                             "read) and `rows`")
-    rows = data.get("rows")
-    if not isinstance(rows, list) or not rows:
-        _fail(path, "the file", "rows", rows, "a non-empty list of rows")
+    source, rows = read_rows(path, "peer", "the peer, its figure, how it was read", ROW_KEYS,
+                             "env, variant, workers, epochs, epochs_to")
     parsed = []
-    for index, row in enumerate(rows):
-        where = f"row {index}"
-        if not isinstance(row, dict):
-            _fail(path, where, "row", row, "a mapping of env, variant, workers, epochs, epochs_to")
-        unknown = sorted(set(row) - ROW_KEYS)
-        if unknown:
-            _fail(path, where, unknown[0], row[unknown[0]], f"one of the keys {sorted(ROW_KEYS)}")
-        if not isinstance(row.get("env"), str):
-            _fail(path, where, "env", row.get("env"), "the env option herlab runs it as (fetch_push, ...)")
-        if not isinstance(row.get("variant"), dict) or not row["variant"]:
-            _fail(path, where, "variant", row.get("variant"), "a mapping of config keys to values, e.g. {buffer: her}")
+    for where, row in rows:
         for key in ("workers", "epochs"):
             if not _positive_int(row.get(key)):
                 _fail(path, where, key, row.get(key), "an integer >= 1 (the peer's schedule)")
@@ -117,7 +98,7 @@ def load_peer(path: Path) -> Peer:
         parsed.append(PeerRow(env=row["env"], variant=dict(row["variant"]), workers=row["workers"],
                               epochs=row["epochs"], epochs_to=epochs_to, seeds=row.get("seeds"),
                               task=row.get("task"), note=row.get("note"), **defaults))
-    return Peer(source=data["source"], rows=parsed, path=path)
+    return Peer(source=source, rows=parsed, path=path)
 
 
 def _epochs_to(curve: pd.DataFrame, threshold: float) -> Optional[int]:

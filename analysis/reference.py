@@ -81,31 +81,43 @@ def _positive_int(value) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value >= 1
 
 
-def load_reference(path: Path) -> Reference:
-    """The reference file at ``path``, every row checked (:class:`ReferenceError` for the first bad one)."""
-    path = Path(path)
+def read_rows(path: Path, kind: str, source: str, row_keys, row_shape: str):
+    """A reference-style file's ``source`` and its rows, each with where it is ("row N"): the YAML read, the
+    source and the non-empty list of rows checked, and in each row its keys (of ``row_keys``), its env and its
+    variant (:class:`ReferenceError` for the first bad one). ``kind`` and ``source`` name the file and what its
+    source says in the message, ``row_shape`` what a row holds."""
     try:
         data = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as err:
         raise ReferenceError(f"{path}: cannot be read as YAML ({type(err).__name__})") from None
     if not isinstance(data, dict) or not isinstance(data.get("source"), str) or not data["source"].strip():
-        raise ReferenceError(f"{path}: a reference file is a mapping with a `source` (the seed and where in it) "
-                             "and `rows`")
+        raise ReferenceError(f"{path}: a {kind} file is a mapping with a `source` ({source}) and `rows`")
     rows = data.get("rows")
     if not isinstance(rows, list) or not rows:
         _fail(path, "the file", "rows", rows, "a non-empty list of rows")
-    parsed = []
+    checked = []
     for index, row in enumerate(rows):
         where = f"row {index}"
         if not isinstance(row, dict):
-            _fail(path, where, "row", row, "a mapping of env, variant, value or claim, measure, epochs, workers")
-        unknown = sorted(set(row) - ROW_KEYS)
+            _fail(path, where, "row", row, f"a mapping of {row_shape}")
+        unknown = sorted(set(row) - set(row_keys))
         if unknown:
-            _fail(path, where, unknown[0], row[unknown[0]], f"one of the keys {sorted(ROW_KEYS)}")
+            _fail(path, where, unknown[0], row[unknown[0]], f"one of the keys {sorted(row_keys)}")
         if not isinstance(row.get("env"), str):
             _fail(path, where, "env", row.get("env"), "the env option herlab runs it as (fetch_slide, bit_flip, ...)")
         if not isinstance(row.get("variant"), dict) or not row["variant"]:
             _fail(path, where, "variant", row.get("variant"), "a mapping of config keys to values, e.g. {buffer: her}")
+        checked.append((where, row))
+    return data["source"], checked
+
+
+def load_reference(path: Path) -> Reference:
+    """The reference file at ``path``, every row checked (:class:`ReferenceError` for the first bad one)."""
+    path = Path(path)
+    source, rows = read_rows(path, "reference", "the seed and where in it", ROW_KEYS,
+                             "env, variant, value or claim, measure, epochs, workers")
+    parsed = []
+    for where, row in rows:
         value, claim = row.get("value"), row.get("claim")
         if (value is None) == (claim is None):
             _fail(path, where, "value", value, "a number in [0, 1] or a `claim` (the seed's words), one of the two")
@@ -135,7 +147,7 @@ def load_reference(path: Path) -> Reference:
                                    paraphrase=bool(row.get("paraphrase", False)),
                                    seeds=row.get("seeds"), task=row.get("task"), note=row.get("note"),
                                    inferred=tuple(inferred)))
-    return Reference(source=data["source"], rows=parsed, path=path)
+    return Reference(source=source, rows=parsed, path=path)
 
 
 def budget_fraction(row: ReferenceRow, epochs: int, workers: int) -> Optional[float]:
