@@ -99,8 +99,10 @@ def final_window(n_evals: int, last: Optional[int] = None) -> int:
 
 
 def final_window_label(last: Optional[int] = None) -> str:
-    """The final-success window in words, for column headers: "last 10% of evals" or "last N evals"."""
-    return f"last {FINAL_PERCENT}% of evals" if last is None else f"last {last} evals"
+    """The final-success window in words, for column headers: "last 10% of evals", "last N evals" or "last eval"."""
+    if last is None:
+        return f"last {FINAL_PERCENT}% of evals"
+    return "last eval" if last == 1 else f"last {last} evals"
 
 
 def final_score(success_rate: Sequence[float], last: Optional[int] = None) -> float:

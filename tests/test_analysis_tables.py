@@ -20,7 +20,7 @@ from matplotlib.image import imread
 
 from analysis.report import main as analysis_main
 from analysis.runs import load_runs, long_table
-from analysis.stats import Final, final_score, final_window, summarize_scores
+from analysis.stats import Final, final_score, final_window, final_window_label, summarize_scores
 from analysis.tables import final_against, final_against_display, improvement_table, variant_order
 
 from conftest import REPO
@@ -193,6 +193,7 @@ def test_final_success_is_the_last_tenth_of_the_evals_by_default(tmp_path):
     assert "last 10% of each run's evaluations" in summary
     assert final_window(19) == 1 and final_window(20) == 2 and final_window(5) == 1  # at least one
     assert final_score([0.0, 0.5, 1.0], last=2) == 0.75  # --last N: the HGR authors' last N points
+    assert final_window_label(2) == "last 2 evals" and final_window_label(1) == "last eval"
 
 
 def test_last_n_says_what_was_used_and_budgets_that_differ_are_shown_and_warned(tmp_path):
