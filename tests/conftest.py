@@ -36,6 +36,16 @@ def typed_cfg(overrides: List[str] = ()) -> Config:
     return config
 
 
+@pytest.fixture
+def native_bfloat16_cpu(monkeypatch):
+    """A CPU with native bfloat16 (AVX512-BF16), whatever this machine has: configs that name
+    algo.precision=bfloat16 (campaign lines, the 8-worker presets) compose and validate alike on every machine,
+    where a real run of them is refused on a CPU without it (herlab.precision)."""
+    import herlab.precision
+
+    monkeypatch.setattr(herlab.precision, "cpu_flags", lambda: {"avx2", "avx512f", "avx512_bf16"})
+
+
 def group_options(group: str) -> List[str]:
     return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
 
