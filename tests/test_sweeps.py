@@ -335,7 +335,8 @@ def check_campaign_line(line: str) -> None:
 
 
 def test_each_campaign_line_is_one_valid_run_named_like_the_committed_ones(native_bfloat16_cpu):
-    # bfloat16 lines are checked as on the CPU their lanes take them on (sweeps/lane.sh); between campaigns the queue is empty; the check itself is exercised by the test below either way
+    # bfloat16 lines are checked as on the CPU their lanes take them on (sweeps/lane.sh); between campaigns the
+    # queue is empty; the check itself is exercised by the test below either way
     for line in CAMPAIGN:
         check_campaign_line(line)
 
