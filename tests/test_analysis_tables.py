@@ -433,7 +433,7 @@ def test_final_success_table_by_hand(tmp_path):
     code, *_ = report(tmp_path / "sweep", "--last", "1", "--bootstrap-reps", "200", out=tmp_path / "r")
     assert code == 0
     lines = (tmp_path / "r" / "final_success.md").read_text().splitlines()
-    assert lines[0] == ("| final success (last 1 evals), mean ± sample std | FetchPush at 4,000 env steps "
+    assert lines[0] == ("| final success (last eval), mean ± sample std | FetchPush at 4,000 env steps "
                         "| FetchReach at 1,000 env steps |")  # the measure named
     assert lines[2:] == ["| HER | 0.700 ± 0.141 | 0.950 ± 0.071 |", "| no HER (uniform replay) | 0.050 ± 0.071 | — |"]
     tex = (tmp_path / "r" / "final_success.tex").read_text()

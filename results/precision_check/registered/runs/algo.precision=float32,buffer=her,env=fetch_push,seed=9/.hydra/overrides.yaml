@@ -1,0 +1,8 @@
+- env=fetch_push
+- buffer=her
+- seed=9
+- +sweep=her_vs_ddpg
+- algo.precision=float32
+- budget.epochs=15
+- progress=False
+- torch_threads=1
