@@ -14,7 +14,7 @@ rows:
       FetchReach (1 worker, 10 epochs, final policy over 50 episodes, 3 seeds): HER
       {her_vs_ddpg/report/results.csv|env=fetch_reach|variant=buffer=her|mean} from the first epoch, DDPG alone
       {her_vs_ddpg/report/results.csv|env=fetch_reach|variant=buffer=uniform|mean}: Reach needs no HER. Push (30
-      epochs), PickAndPlace and Slide (50) run once the precision test has decided their precision.
+      epochs), PickAndPlace and Slide (50) are running in float32 (results/STATUS.md).
     verdict: "not yet (Reach agrees with seed 004)"
   - experiment: "[goal strategies](old_code/strategies/README.md)"
     question: "which relabeled goals work best: final, future, episode or random?"
@@ -22,8 +22,8 @@ rows:
       HER paper, Figure 6 (pushing, 8 workers, 200 epochs; highest and average success over training): future
       with k = 4 or 8 best; every strategy but random solves pushing.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code follow the
-      precision test.
+      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued in
+      float32 (results/STATUS.md).
     verdict: not yet
   - experiment: "[k](old_code/k/README.md)"
     question: how many relabeled goals per real one?
@@ -31,8 +31,8 @@ rows:
       HER paper, Figure 6 (pushing, future, 8 workers, 200 epochs): k = 4 or 8 best, above 8 worse; pushing
       solved whatever k.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code follow the
-      precision test.
+      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued in
+      float32 (results/STATUS.md).
     verdict: not yet
   - experiment: "[shaped reward](old_code/shaped/README.md)"
     question: does a shaped reward help, with or without HER?
@@ -40,8 +40,8 @@ rows:
       HER paper, Figure 5 (8 workers, 200 epochs): with a shaped reward both DDPG and DDPG + HER fail on every
       task.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code follow the
-      precision test.
+      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued in
+      float32 (results/STATUS.md).
     verdict: not yet
   - experiment: "[bit flipping](bit_flipping/README.md)"
     question: plain replay against HER as the number of bits grows
@@ -108,6 +108,7 @@ rows:
       herlab's own test, registered before its runs (benchmarks/README.md): equal when the 95% interval of the
       difference in mean success lies inside ±0.05 and the median epochs to 0.5 and 0.9 differ by at most 1.
     herlab's finding (its budget): >-
-      15 epochs, 8 workers: on seeds 0-4 the interval was wider than the margin, so seeds 5-9 run before
-      deciding (verdict.md).
-    verdict: not yet
+      15 epochs, 8 workers, 10 seeds an arm (seeds 5-9 added by the rule): D = −0.005, interval [−0.054,
+      +0.050], not inside ±0.05; the medians of epochs to 0.5 and 0.9 within 1 (verdict.md). No difference
+      shown, equality not shown: the presets stay float32.
+    verdict: "differs (not shown equal: the presets stay float32)"

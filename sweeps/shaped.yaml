@@ -3,8 +3,8 @@
 # Source: the HER lecture (seed 000), "Reward shaping performance" (Figure 5), on Push.
 # Reward: the dense arm's is the seed's -|g - s'_object|^2 (env.dense_reward=squared_distance, set in
 # conf/preset_task/shaped/env); env.dense_reward=distance gives gymnasium's FetchPushDense reward, -|g - s'|.
-# Precision: float32 (algo.precision's default). Its committed 8-worker runs trained in bfloat16 with a bfloat16 Q
-# head, before herlab kept output layers in float32 (results/STATUS.md).
+# Precision: float32 (algo.precision's default): issue 45's registered test did not show bfloat16 equal to it
+# (results/precision_check/registered). The old-code runs (results/old_code) trained in bfloat16 with a bfloat16 Q head.
 # Run: python -m herlab +sweep=shaped
 # Workers: 8, as the HER paper trained Push (the HER paper's reward-shaping figure); conf/preset_task/shaped.yaml sets budget.workers=8 on budget=paper.
 defaults:

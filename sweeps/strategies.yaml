@@ -1,8 +1,8 @@
 # @package _global_
 # Question: which goal strategy works best: final, future, episode or random?
 # Source: the HER lecture (seed 000), "Choosing different goals" (the HER paper's strategy comparison), on Push.
-# Precision: float32 (algo.precision's default). Its committed 8-worker runs trained in bfloat16 with a bfloat16 Q
-# head, before herlab kept output layers in float32 (results/STATUS.md).
+# Precision: float32 (algo.precision's default): issue 45's registered test did not show bfloat16 equal to it
+# (results/precision_check/registered). The old-code runs (results/old_code) trained in bfloat16 with a bfloat16 Q head.
 # Run: python -m herlab +sweep=strategies
 # Workers: 8, as the HER paper trained Push (the HER paper's strategy comparison); conf/preset_task/strategies.yaml sets budget.workers=8 on budget=paper.
 defaults:

@@ -659,7 +659,8 @@ def test_bfloat16_is_refused_on_a_cpu_without_native_bfloat16(monkeypatch):
 
 @pytest.mark.parametrize("preset", ["her_vs_ddpg", "strategies", "k", "shaped", "per_vs_her", "hgr", "noise_algo"])
 def test_no_preset_trains_in_bfloat16(preset):
-    """Until float32 and the fixed bfloat16 are shown to learn alike, every preset trains in float32."""
+    """Issue 45's registered test did not show bfloat16 learning as float32 does, so every preset trains in
+    float32."""
     for env in ("fetch_push", "fetch_slide", "fetch_pick_and_place"):
         assert typed_cfg([f"+sweep={preset}", f"env={env}"]).algo.precision == "float32", env
 

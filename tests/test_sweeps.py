@@ -272,8 +272,8 @@ def test_non_result_keys_stay_out_of_run_folder_names(tmp_path):
     ("k", ["budget.workers=2"], 2, 30, "float32"),  # the command line beats the preset
 ])
 def test_presets_run_their_seeds_worker_counts_and_precision(preset, overrides, workers, epochs, precision):
-    """Each preset's workers, epochs and precision: float32 everywhere, until float32 and the fixed bfloat16 are
-    shown to learn alike (the 8-worker presets' committed runs trained in bfloat16 with a bfloat16 Q head)."""
+    """Each preset's workers, epochs and precision: float32 everywhere (issue 45's registered test did not show
+    bfloat16 equal to it)."""
     cfg = typed_cfg([f"+sweep={preset}", *overrides])
     assert (cfg.budget.workers, cfg.budget.epochs, cfg.algo.precision) == (workers, epochs, precision)
 
