@@ -14,11 +14,11 @@ rows:
       FetchReach (1 worker, 10 epochs, final policy over 50 episodes, 3 seeds): HER
       {her_vs_ddpg/report/results.csv|env=fetch_reach|variant=buffer=her|mean} from the first epoch, DDPG alone
       {her_vs_ddpg/report/results.csv|env=fetch_reach|variant=buffer=uniform|mean}: Reach needs no HER. FetchPush
-      (8 workers, 30 epochs, final policy over 50 episodes), seeds 0 and 1 of 3 so far: HER
+      (8 workers, 30 epochs, final policy over 50 episodes, 3 seeds): HER
       {her_vs_ddpg/report/results.csv|env=fetch_push|variant=buffer=her|mean}, DDPG alone
       {her_vs_ddpg/report/results.csv|env=fetch_push|variant=buffer=uniform|mean} (chance 0.067). PickAndPlace
       and Slide (50 epochs) are queued in float32 (results/STATUS.md).
-    verdict: "not yet (Reach agrees with seed 004; Push seeds 0 and 1 agree with the paper)"
+    verdict: "not yet (Reach agrees with seed 004, Push with the paper; PickAndPlace and Slide queued)"
   - experiment: "[goal strategies](old_code/strategies/README.md)"
     question: "which relabeled goals work best: final, future, episode or random?"
     the paper's or seed's claim (its conditions): >-
