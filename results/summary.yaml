@@ -19,15 +19,18 @@ rows:
       {her_vs_ddpg/report/results.csv|env=fetch_push|variant=buffer=uniform|mean} (chance 0.067). PickAndPlace
       and Slide (50 epochs) are queued in float32 (results/STATUS.md).
     verdict: "not yet (Reach agrees with seed 004, Push with the paper; PickAndPlace and Slide queued)"
-  - experiment: "[goal strategies](old_code/strategies/README.md)"
+  - experiment: "[goal strategies](strategies/README.md)"
     question: "which relabeled goals work best: final, future, episode or random?"
     the paper's or seed's claim (its conditions): >-
       HER paper, Figure 6 (pushing, 8 workers, 200 epochs; highest and average success over training): future
       with k = 4 or 8 best; every strategy but random solves pushing.
     herlab's finding (its budget): >-
-      Only old-code runs (10 epochs, before issue 34) so far; the 30-epoch runs on today's code are queued in
-      float32 (results/STATUS.md).
-    verdict: not yet
+      FetchPush, 8 workers, 30 epochs, final policy over 50 episodes, 5 of 12 runs so far: future (3 seeds)
+      {strategies/report/results.csv|env=fetch_push|variant=strategy=future|mean}, final (seed 0)
+      {strategies/report/results.csv|env=fetch_push|variant=strategy=final|mean}, episode (seed 0)
+      {strategies/report/results.csv|env=fetch_push|variant=strategy=episode|mean}; random and the other seeds
+      running or queued (results/STATUS.md).
+    verdict: "not yet (final and episode solve pushing, as the paper has it; no ranking yet)"
   - experiment: "[k](old_code/k/README.md)"
     question: how many relabeled goals per real one?
     the paper's or seed's claim (its conditions): >-

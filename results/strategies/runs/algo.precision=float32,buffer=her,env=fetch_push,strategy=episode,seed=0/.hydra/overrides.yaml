@@ -1,0 +1,8 @@
+- env=fetch_push
+- buffer=her
+- strategy=episode
+- seed=0
+- +sweep=strategies
+- algo.precision=float32
+- progress=False
+- torch_threads=1

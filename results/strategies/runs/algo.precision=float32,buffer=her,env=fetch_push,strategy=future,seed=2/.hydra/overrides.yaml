@@ -1,0 +1,7 @@
+- env=fetch_push
+- buffer=her
+- seed=2
+- +sweep=her_vs_ddpg
+- algo.precision=float32
+- progress=False
+- torch_threads=1
